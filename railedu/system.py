@@ -1,0 +1,221 @@
+"""Assemble the coupled system that the time-step loop integrates.
+
+``build_system`` turns a scenario into arrays: the factorised track matrix
+S = M + gamma dt C + beta dt^2 K, the windowed columns of S^-1 at the rail DOFs, the
+vehicle's dense matrices, the wheel positions and rail/wheel irregularities at every
+step, and the sensor interpolation.  Nothing here runs per time step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+from railedu import banded, elements
+from railedu.contact import LAWS, hertz_linear_stiffness_N_per_m, rail_irregularity_m, wheel_flat_depth_m
+from railedu.errors import InputError
+from railedu.motion import Kinematics
+from railedu.track import TrackModel
+from railedu.vehicle import VehicleModel
+
+SENSOR_QUANTITIES = {
+    # quantity: (rail or sleeper, field, factor from SI to the channel's unit)
+    "rail_deflection_mm": ("rail", "u", 1e3),
+    "sleeper_deflection_mm": ("sleeper", "u", 1e3),
+    "rail_velocity_mm_s": ("rail", "v", 1e3),
+    "sleeper_velocity_mm_s": ("sleeper", "v", 1e3),
+    "rail_acceleration_ms2": ("rail", "a", 1.0),
+    "sleeper_acceleration_ms2": ("sleeper", "a", 1.0),
+}
+
+
+def channel_name(quantity: str, x_m: float) -> str:
+    """Recording column name, e.g. ``rail_deflection_mm@17.40``."""
+    return f"{quantity}@{x_m:.2f}"
+
+
+@dataclass(frozen=True)
+class SensorMap:
+    """Interpolation of each sensor from the track DOFs: value = sum_a N[s, a] u[dofs[s, a]]."""
+    names: tuple
+    quantities: tuple
+    x_m: np.ndarray
+    dofs: np.ndarray
+    N: np.ndarray
+
+
+def sensor_map(tm: TrackModel, sensors) -> SensorMap:
+    names, quantities, xs, dofs, Ns = [], [], [], [], []
+    L = tm.track.length_m
+    for i, s in enumerate(sensors):
+        where = f"sensors[{i}]"
+        if s.quantity not in SENSOR_QUANTITIES:
+            raise InputError(f"{where}.quantity", s.quantity, "allowed: " + ", ".join(SENSOR_QUANTITIES))
+        x = float(s.x_m)
+        if not 0.0 <= x <= L:
+            raise InputError(f"{where}.x_m", x, f"lies off the track: allowed 0 to {L:.2f} m", "m")
+        part = SENSOR_QUANTITIES[s.quantity][0]
+        if part == "rail":
+            d, N = tm.load_vector(x)
+        else:
+            if tm.track.foundation != "discrete" or tm.sleeper_dof[0] < 0:
+                raise InputError(f"{where}.quantity", s.quantity, "this track has no sleeper masses")
+            k = int(round(x / tm.track.sleeper_spacing_m))
+            if abs(k * tm.track.sleeper_spacing_m - x) > 0.25 * tm.track.sleeper_spacing_m:
+                raise InputError(f"{where}.x_m", x, "a sleeper sensor must sit on a sleeper "
+                                 f"(nearest at {k * tm.track.sleeper_spacing_m:.2f} m)", "m")
+            d = np.array([tm.sleeper_dof[k], 0, 0, 0])
+            N = np.array([1.0, 0.0, 0.0, 0.0])
+        names.append(channel_name(s.quantity, x))
+        quantities.append(s.quantity)
+        xs.append(x)
+        dofs.append(d)
+        Ns.append(N)
+    return SensorMap(tuple(names), tuple(quantities), np.array(xs, float),
+                     np.array(dofs, dtype=np.int64).reshape(-1, 4), np.array(Ns, float).reshape(-1, 4))
+
+
+@dataclass(frozen=True)
+class System:
+    """Everything the time-step loop needs (see railedu.newmark.run_newmark)."""
+    track_model: TrackModel
+    vehicle_model: VehicleModel
+    S_band: np.ndarray
+    bandwidth: int
+    indptr: np.ndarray
+    indices: np.ndarray
+    kdata: np.ndarray
+    cdata: np.ndarray
+    Zw: np.ndarray
+    W: int
+    gap_cols: np.ndarray
+    Sv_inv: np.ndarray
+    wheel_dofs: np.ndarray
+    wheel_N: np.ndarray
+    wheel_h: np.ndarray
+    law: int
+    C_H: float
+    k_lin: float
+    x_wheel: np.ndarray
+    offset: np.ndarray
+    sensors: SensorMap
+
+    @property
+    def n_dof(self) -> int:
+        return self.track_model.n_dof + self.vehicle_model.n_dof
+
+
+def windowed_inverse_columns(S_band, b, n, cols, tol):
+    """Columns of S^-1 at ``cols``, truncated to +-W rows where |entry| > tol * max.
+
+    Returns (Zw, W) with Zw[c, k] = (S^-1)[c - W + k, c] for the DOFs c in ``cols``
+    (other rows zero).  tol = 0 keeps whole columns (exact).
+    """
+    Zw_full = np.zeros((n, 0))
+    cols = np.asarray(cols)
+    W = 0
+    chunks = []
+    for start in range(0, len(cols), 512):
+        c = cols[start:start + 512]
+        E = np.zeros((n, len(c)))
+        E[c, np.arange(len(c))] = 1.0
+        X = sla.cho_solve_banded((S_band, False), E)
+        chunks.append((c, X))
+        if tol > 0:
+            for k, ck in enumerate(c):
+                col = np.abs(X[:, k])
+                big = np.flatnonzero(col > tol * col.max())
+                W = max(W, int(ck - big.min()), int(big.max() - ck))
+        else:
+            W = n
+    W = min(W, n)
+    Zw = np.zeros((n, 2 * W + 1))
+    for c, X in chunks:
+        for k, ck in enumerate(c):
+            lo, hi = max(ck - W, 0), min(ck + W, n - 1)
+            Zw[ck, lo - ck + W:hi - ck + W + 1] = X[lo:hi + 1, k]
+    del Zw_full
+    return Zw, W
+
+
+def wheel_offsets(vm: VehicleModel, kin: Kinematics, direction_sign: float, irregularity) -> tuple:
+    """Wheel positions x_j(t) [m] and closure offsets r(x_j) + flat_j [m], shape (n_t, n_w)."""
+    x = kin.x_m[:, None] - direction_sign * vm.axle_offsets_m[None, :]
+    off = rail_irregularity_m(irregularity, x)
+    if irregularity is not None:
+        for flat in irregularity.wheel_flats:
+            j = flat.wheel - 1
+            off[:, j] += wheel_flat_depth_m(flat, kin.distance_m, vm.wheel_radius_m)
+    return x, off
+
+
+def wheel_load_vectors(tm: TrackModel, x_wheel: np.ndarray):
+    """Where each wheel loads the track at every step: (dofs, N, h), shapes (n_t, n_w, 4) and (n_t, n_w).
+
+    On the modelled rail: the 4 DOFs of the element under the wheel and the Hermite shape
+    functions (002 Eq. 15).  Beyond an end: the end node's (w, theta) with the joint loads
+    g(s) of railedu.ends and the compliance h(s) of the track out there (0 on the rail).
+    """
+    L_el = tm.element_length_m
+    L = tm.track.length_m
+    x = np.asarray(x_wheel, float)
+    e = np.clip(np.floor(x / L_el).astype(np.int64), 0, tm.n_elements - 1)
+    xl = np.clip(x - e * L_el, 0.0, L_el)
+    N = np.moveaxis(elements.hermite_shape(xl, L_el), 0, -1)
+    dofs = np.stack([tm.rail_w_dof[e], tm.rail_theta_dof[e], tm.rail_w_dof[e + 1], tm.rail_theta_dof[e + 1]], -1)
+    h = np.zeros_like(x)
+    for side, mask, node, sign in (("left", x < 0, 0, -1.0), ("right", x > L, -1, 1.0)):
+        if not mask.any():
+            continue
+        s = np.where(side == "left", -x, x - L)[mask]
+        if tm.end is None:
+            gw, gt, hh = np.zeros_like(s), np.zeros_like(s), np.full_like(s, np.inf)
+        else:
+            gw, gt, hh = tm.end.influence(s)
+        N[mask] = np.stack([gw, sign * gt, np.zeros_like(s), np.zeros_like(s)], -1)
+        dofs[mask] = np.array([tm.rail_w_dof[node], tm.rail_theta_dof[node]] * 2)
+        h[mask] = hh
+    return dofs, N, h
+
+
+def build_system(tm: TrackModel, vm: VehicleModel, contact, kin: Kinematics, direction_sign: float,
+                 irregularity, sensors, dt: float, gamma: float, beta: float,
+                 window_tol: float = 1e-13) -> System:
+    S = (tm.M + gamma * dt * tm.C + beta * dt * dt * tm.K).tocsr()
+    S_band, b = banded.cholesky_upper_band(S)
+    indptr, indices, kdata, cdata = banded.shared_pattern(tm.K, tm.C)
+    n = tm.n_dof
+    rail_cols = np.sort(np.concatenate([tm.rail_w_dof, tm.rail_theta_dof]))
+    Zw, W = windowed_inverse_columns(S_band, b, n, rail_cols, window_tol)
+    n_g = len(tm.gap_top_dof)
+    gap_cols = np.zeros((n_g, n))
+    if n_g:
+        E = np.zeros((n, n_g))
+        for g in range(n_g):
+            E[tm.gap_top_dof[g], g] += 1.0
+            if tm.gap_bottom_dof[g] >= 0:
+                E[tm.gap_bottom_dof[g], g] -= 1.0
+        gap_cols = sla.cho_solve_banded((S_band, False), E).T.copy()
+    if vm.n_dof:
+        Sv = vm.M + gamma * dt * vm.C + beta * dt * dt * vm.K
+        Sv_inv = np.linalg.inv(Sv)
+    else:
+        Sv_inv = np.zeros((0, 0))
+    x_wheel, offset = wheel_offsets(vm, kin, direction_sign, irregularity)
+    wdofs, wN, wh = wheel_load_vectors(tm, x_wheel)
+    if np.isinf(wh).any() and vm.n_dof:
+        raise InputError("track.end_treatment", tm.track.end_treatment,
+                         'a vehicle with wheels beyond the rail ends needs end_treatment = "semi_infinite"')
+    law = LAWS[contact.law]
+    P = float(np.mean(vm.static_wheel_load_N))
+    k_lin = contact.k_linear_N_per_m or float(hertz_linear_stiffness_N_per_m(P, contact.C_H_N_per_m1_5))
+    if law == LAWS["rigid"]:
+        # the wheel follows the rail: a penalty 1e6 times the stiffest linear path
+        k_point = 1.0 / float(wh.max()) if np.isfinite(wh).all() and wh.max() > 0 else k_lin
+        k_lin = 1e6 * max(k_point, k_lin)
+        law = 1
+    return System(tm, vm, S_band, b, indptr, indices, kdata, cdata, Zw, W, gap_cols, Sv_inv,
+                  wdofs, wN, wh, law, contact.C_H_N_per_m1_5, k_lin, x_wheel, offset,
+                  sensor_map(tm, sensors))

@@ -1,0 +1,539 @@
+"""The track: a rail of beam elements on discrete sleeper supports (or a Winkler bed).
+
+Nouns are small frozen dataclasses in SI units; ``assemble_track`` turns them into the
+sparse mass, damping and stiffness matrices M, C, K of the track.
+
+Support chain at every sleeper (any layer below the pad may be omitted)::
+
+    rail --pad (k_p, c_p)--> sleeper (m_s) --ballast (k_b, c_b)--> ballast mass (m_b)
+         --subgrade (k_f, c_f)--> ground
+
+Source of the model: 002 Section 3 and Table 1 (Zakeri et al. 2020).  The last spring of
+the chain is tied to the ground.  A layer mass given as 0 leaves a massless node (a pad
+and a ballast spring in series with no sleeper mass between them).
+
+DOF numbering (interleaved along x so the matrices are banded): for each rail node from
+x = 0: [w, theta] and, at a sleeper node, then [sleeper] and [ballast mass] where present.
+z is downward positive; theta = dw/dx.
+
+Ends: the rail at each end carries the static impedance of the track that would continue
+beyond it (the Schur complement of a long extension of the same track condensed onto the
+end node's w and theta) plus a dashpot, so that the end neither stiffens nor softens the
+track and waves leaving the model are damped; a wheel beyond an end loads it through that
+continuing track.  See railedu.ends.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from railedu import elements
+from railedu.errors import InputError, require_positive
+
+
+@dataclass(frozen=True)
+class Rail:
+    """Rail properties for one rail.
+
+    E_Pa: Young's modulus E [Pa]; I_m4: second moment of area I [m^4];
+    mass_kg_per_m: mass per unit length m = rho A [kg/m];
+    shear_modulus_Pa, shear_coefficient, area_m2: for the Timoshenko beam (kappa G A);
+    damping_alpha_per_s, damping_beta_s: Rayleigh damping C = alpha M + beta K of the rail
+    (002 Eq. 12), zero by default.
+    """
+    E_Pa: float = 2.06e11              # 002 Table 1, E
+    I_m4: float = 3.22e-5              # 002 Table 1, I (printed with unit N/m, read as m^4)
+    mass_kg_per_m: float = 60.0        # 002 Table 1, rho = 60 "kg/m^3" with A = 1 m^2: 60 kg/m
+    shear_modulus_Pa: float = 7.9e10   # steel, for the Timoshenko option
+    shear_coefficient: float = 0.4     # kappa of a rail section (typical for UIC60; chosen)
+    area_m2: float = 7.67e-3           # UIC60 section area (for kappa G A and rho I)
+    damping_alpha_per_s: float = 0.0
+    damping_beta_s: float = 0.0
+
+    @property
+    def EI_Nm2(self) -> float:
+        return self.E_Pa * self.I_m4
+
+    @property
+    def shear_stiffness_N(self) -> float:
+        """kappa G A [N]."""
+        return self.shear_coefficient * self.shear_modulus_Pa * self.area_m2
+
+    @property
+    def rotary_inertia_kg_m(self) -> float:
+        """rho I [kg m] = m I / A."""
+        return self.mass_kg_per_m * self.I_m4 / self.area_m2
+
+
+@dataclass(frozen=True)
+class Layer:
+    """A spring-dashpot layer: stiffness k [N/m] and damping c [N s/m] per sleeper (per rail)."""
+    k_N_per_m: float
+    c_Ns_per_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Defect:
+    """A local change of the track.
+
+    kind = "unsupported_sleeper": the ballast under ``sleeper`` acts only in compression
+    once the sleeper has closed ``gap_mm`` (None: never in contact).
+    kind = "soft_spot": ballast and subgrade stiffness times ``stiffness_factor`` on
+    sleepers ``from_sleeper`` .. ``to_sleeper`` (inclusive).
+    kind = "pad_stiffness": pad stiffness times ``factor`` at ``sleeper`` (None: all).
+    Sleepers are counted from 1 as in the papers.
+    """
+    kind: str
+    sleeper: int | None = None
+    gap_mm: float | None = None
+    from_sleeper: int | None = None
+    to_sleeper: int | None = None
+    stiffness_factor: float | None = None
+    factor: float | None = None
+
+
+DEFECT_KINDS = ("unsupported_sleeper", "soft_spot", "pad_stiffness")
+
+
+@dataclass(frozen=True)
+class Track:
+    """A straight track of ``n_sleepers`` sleepers at ``sleeper_spacing_m`` [m].
+
+    foundation: "discrete" (sleepers with the layer chain) or "winkler" (continuous bed
+    of modulus ``winkler_modulus_N_per_m2`` [N/m^2] and damping
+    ``winkler_damping_Ns_per_m2`` [N s/m^2] under the same rail length).
+    beam: "euler_bernoulli" or "timoshenko".
+    Per-sleeper factors (tuples of length n_sleepers, or None for all ones) multiply the
+    pad, ballast and subgrade stiffness: they carry support scatter.
+    """
+    rail: Rail = field(default_factory=Rail)
+    n_sleepers: int = 60
+    sleeper_spacing_m: float = 0.6
+    elements_per_bay: int = 2
+    foundation: str = "discrete"
+    beam: str = "euler_bernoulli"
+    pad: Layer | None = Layer(2.4e8, 2.48e4)
+    sleeper_mass_kg: float | None = 160.0
+    ballast: Layer | None = Layer(7.0e7, 1.8e5)
+    ballast_mass_kg: float | None = 700.0
+    subgrade: Layer | None = Layer(1.3e8, 6.23e4)
+    winkler_modulus_N_per_m2: float | None = None
+    winkler_damping_Ns_per_m2: float = 0.0
+    defects: tuple = ()
+    pad_k_factors: tuple | None = None
+    ballast_k_factors: tuple | None = None
+    subgrade_k_factors: tuple | None = None
+    end_treatment: str = "semi_infinite"   # or "free"
+
+    @property
+    def length_m(self) -> float:
+        return (self.n_sleepers - 1) * self.sleeper_spacing_m
+
+    def sleeper_x_m(self, sleeper: int) -> float:
+        """Position of sleeper k (1-based) [m]: x = (k - 1) * spacing."""
+        return (sleeper - 1) * self.sleeper_spacing_m
+
+
+def with_defects(track: Track, *defects: Defect) -> Track:
+    """A copy of ``track`` with ``defects`` added."""
+    return replace(track, defects=tuple(track.defects) + tuple(defects))
+
+
+# --------------------------------------------------------------------------- validation
+
+def validate_track(track: Track) -> None:
+    """Raise InputError naming the field when the track is not physically meaningful."""
+    if not isinstance(track.n_sleepers, (int, np.integer)) or track.n_sleepers < 3:
+        raise InputError("track.n_sleepers", track.n_sleepers, "must be an integer >= 3")
+    require_positive("track.sleeper_spacing_m", track.sleeper_spacing_m, "m")
+    if not isinstance(track.elements_per_bay, (int, np.integer)) or track.elements_per_bay < 1:
+        raise InputError("track.elements_per_bay", track.elements_per_bay, "must be an integer >= 1")
+    if track.foundation not in ("discrete", "winkler"):
+        raise InputError("track.foundation", track.foundation, 'allowed: "discrete", "winkler"')
+    if track.beam not in ("euler_bernoulli", "timoshenko"):
+        raise InputError("track.beam", track.beam, 'allowed: "euler_bernoulli", "timoshenko"')
+    if track.end_treatment not in ("semi_infinite", "free"):
+        raise InputError("track.end_treatment", track.end_treatment, 'allowed: "semi_infinite", "free"')
+    r = track.rail
+    require_positive("track.rail.E_Pa", r.E_Pa, "Pa")
+    require_positive("track.rail.I_m4", r.I_m4, "m^4")
+    require_positive("track.rail.mass_kg_per_m", r.mass_kg_per_m, "kg/m")
+    require_positive("track.rail.damping_alpha_per_s", r.damping_alpha_per_s, "1/s", allow_zero=True)
+    require_positive("track.rail.damping_beta_s", r.damping_beta_s, "s", allow_zero=True)
+    if track.beam == "timoshenko":
+        require_positive("track.rail.shear_modulus_Pa", r.shear_modulus_Pa, "Pa")
+        require_positive("track.rail.shear_coefficient", r.shear_coefficient, "")
+        require_positive("track.rail.area_m2", r.area_m2, "m^2")
+    if track.foundation == "winkler":
+        if track.winkler_modulus_N_per_m2 is None:
+            raise InputError("track.modulus_N_per_m2", None,
+                             'is required when foundation = "winkler"', "N/m^2")
+        require_positive("track.modulus_N_per_m2", track.winkler_modulus_N_per_m2, "N/m^2")
+        require_positive("track.damping_Ns_per_m2", track.winkler_damping_Ns_per_m2, "N s/m^2",
+                         allow_zero=True)
+        if track.defects:
+            raise InputError("track.defects", [d.kind for d in track.defects],
+                             'defects act on sleepers: use foundation = "discrete"')
+        return
+    if track.pad is None:
+        raise InputError("track.pad", None, "a discrete track needs a pad (the spring under the rail)")
+    for name, layer in (("pad", track.pad), ("ballast", track.ballast), ("subgrade", track.subgrade)):
+        if layer is not None:
+            require_positive(f"track.{name}.k_N_per_m", layer.k_N_per_m, "N/m")
+            require_positive(f"track.{name}.c_Ns_per_m", layer.c_Ns_per_m, "N s/m", allow_zero=True)
+    if track.sleeper_mass_kg is not None:
+        require_positive("track.sleeper.mass_kg", track.sleeper_mass_kg, "kg", allow_zero=True)
+        if track.ballast is None:
+            raise InputError("track.ballast", None,
+                             "a sleeper mass needs a ballast layer below it (or omit the sleeper)")
+    if track.ballast_mass_kg is not None:
+        require_positive("track.ballast.mass_kg", track.ballast_mass_kg, "kg", allow_zero=True)
+        if track.subgrade is None:
+            raise InputError("track.subgrade", None,
+                             "a ballast mass needs a subgrade layer below it (or omit the ballast mass)")
+    if track.subgrade is not None and track.ballast is None:
+        raise InputError("track.ballast", None, "a subgrade layer needs a ballast layer above it")
+    for name in ("pad_k_factors", "ballast_k_factors", "subgrade_k_factors"):
+        f = getattr(track, name)
+        if f is not None:
+            f = np.asarray(f, dtype=float)
+            if f.shape != (track.n_sleepers,):
+                raise InputError(f"track.{name}", f"{f.shape[0] if f.ndim else 'scalar'} values",
+                                 f"needs one factor per sleeper ({track.n_sleepers})")
+            if np.any(~np.isfinite(f)) or np.any(f <= 0):
+                raise InputError(f"track.{name}", float(f.min()), "every factor must be positive")
+    for i, d in enumerate(track.defects):
+        _validate_defect(track, d, f"track.defects[{i}]")
+
+
+def _check_sleeper(track: Track, field: str, k) -> None:
+    if not isinstance(k, (int, np.integer)) or not 1 <= k <= track.n_sleepers:
+        raise InputError(field, k, f"must be a sleeper number from 1 to {track.n_sleepers}")
+
+
+def _validate_defect(track: Track, d: Defect, where: str) -> None:
+    if d.kind not in DEFECT_KINDS:
+        raise InputError(f"{where}.kind", d.kind, "allowed: " + ", ".join(DEFECT_KINDS))
+    if d.kind == "unsupported_sleeper":
+        _check_sleeper(track, f"{where}.sleeper", d.sleeper)
+        if d.gap_mm is not None:
+            require_positive(f"{where}.gap_mm", d.gap_mm, "mm", allow_zero=True)
+        if track.ballast is None:
+            raise InputError(f"{where}.kind", d.kind, "needs a ballast layer under the sleepers")
+    elif d.kind == "soft_spot":
+        _check_sleeper(track, f"{where}.from_sleeper", d.from_sleeper)
+        _check_sleeper(track, f"{where}.to_sleeper", d.to_sleeper)
+        if d.to_sleeper < d.from_sleeper:
+            raise InputError(f"{where}.to_sleeper", d.to_sleeper,
+                             f"must not be below from_sleeper = {d.from_sleeper}")
+        require_positive(f"{where}.stiffness_factor", d.stiffness_factor, "")
+    elif d.kind == "pad_stiffness":
+        if d.sleeper is not None:
+            _check_sleeper(track, f"{where}.sleeper", d.sleeper)
+        require_positive(f"{where}.factor", d.factor, "")
+
+
+# --------------------------------------------------------------------------- supports
+
+@dataclass(frozen=True)
+class Supports:
+    """Per-sleeper layer values after defects and factors (arrays of length n_sleepers).
+
+    pad_k, pad_c, ballast_k, ballast_c, subgrade_k, subgrade_c [N/m, N s/m]; sleeper_m,
+    ballast_m [kg]; ballast_mode: 0 linear, 1 removed (never in contact), 2 gap element
+    (compression only once ``gap_m`` [m] is closed).
+    """
+    pad_k: np.ndarray
+    pad_c: np.ndarray
+    sleeper_m: np.ndarray
+    ballast_k: np.ndarray
+    ballast_c: np.ndarray
+    ballast_m: np.ndarray
+    subgrade_k: np.ndarray
+    subgrade_c: np.ndarray
+    ballast_mode: np.ndarray
+    gap_m: np.ndarray
+
+
+def supports(track: Track) -> Supports:
+    """Per-sleeper layer properties of a discrete track, defects applied."""
+    n = track.n_sleepers
+    one = np.ones(n)
+
+    def arr(layer, attr):
+        return one * (getattr(layer, attr) if layer is not None else 0.0)
+
+    pad_k = arr(track.pad, "k_N_per_m") * _factors(track.pad_k_factors, n)
+    ballast_k = arr(track.ballast, "k_N_per_m") * _factors(track.ballast_k_factors, n)
+    subgrade_k = arr(track.subgrade, "k_N_per_m") * _factors(track.subgrade_k_factors, n)
+    mode = np.zeros(n, dtype=np.int64)
+    gap = np.zeros(n)
+    for d in track.defects:
+        if d.kind == "unsupported_sleeper":
+            i = d.sleeper - 1
+            if d.gap_mm is None:
+                mode[i] = 1
+            else:
+                mode[i] = 2
+                gap[i] = d.gap_mm * 1e-3
+        elif d.kind == "soft_spot":
+            sl = slice(d.from_sleeper - 1, d.to_sleeper)
+            if track.ballast is not None:
+                ballast_k[sl] *= d.stiffness_factor
+                subgrade_k[sl] *= d.stiffness_factor
+            else:
+                pad_k[sl] *= d.stiffness_factor
+        elif d.kind == "pad_stiffness":
+            if d.sleeper is None:
+                pad_k *= d.factor
+            else:
+                pad_k[d.sleeper - 1] *= d.factor
+    return Supports(pad_k=pad_k, pad_c=arr(track.pad, "c_Ns_per_m"),
+                    sleeper_m=one * (track.sleeper_mass_kg or 0.0),
+                    ballast_k=ballast_k, ballast_c=arr(track.ballast, "c_Ns_per_m"),
+                    ballast_m=one * (track.ballast_mass_kg or 0.0),
+                    subgrade_k=subgrade_k, subgrade_c=arr(track.subgrade, "c_Ns_per_m"),
+                    ballast_mode=mode, gap_m=gap)
+
+
+def _factors(f, n):
+    return np.ones(n) if f is None else np.asarray(f, dtype=float)
+
+
+def support_stiffness_N_per_m(track: Track) -> float:
+    """Static stiffness of one nominal support [N/m]: pad, ballast, subgrade in series."""
+    if track.foundation == "winkler":
+        return track.winkler_modulus_N_per_m2 * track.sleeper_spacing_m
+    flex = 1.0 / track.pad.k_N_per_m
+    for layer in (track.ballast, track.subgrade):
+        if layer is not None:
+            flex += 1.0 / layer.k_N_per_m
+    return 1.0 / flex
+
+
+def equivalent_winkler_modulus_N_per_m2(track: Track) -> float:
+    """Track modulus k = k_support / spacing [N/m^2] of the nominal discrete track."""
+    return support_stiffness_N_per_m(track) / track.sleeper_spacing_m
+
+
+# --------------------------------------------------------------------------- assembly
+
+@dataclass(frozen=True)
+class TrackModel:
+    """The assembled track.
+
+    node_x_m (n_nodes,): rail node positions; rail_w_dof, rail_theta_dof (n_nodes,);
+    sleeper_dof, ballast_dof (n_sleepers,): -1 where absent; sleeper_node (n_sleepers,);
+    M, C, K: scipy CSR matrices (n_dof, n_dof) [kg, N s/m, N/m];
+    gap elements (compression-only ballast springs): gap_top_dof, gap_bottom_dof (-1 =
+    ground), gap_k, gap_c, gap_m, gap_sleeper (1-based).
+    """
+    track: Track
+    node_x_m: np.ndarray
+    element_length_m: float
+    rail_w_dof: np.ndarray
+    rail_theta_dof: np.ndarray
+    sleeper_dof: np.ndarray
+    ballast_dof: np.ndarray
+    sleeper_node: np.ndarray
+    M: sp.csr_matrix
+    C: sp.csr_matrix
+    K: sp.csr_matrix
+    gap_top_dof: np.ndarray
+    gap_bottom_dof: np.ndarray
+    gap_k: np.ndarray
+    gap_c: np.ndarray
+    gap_m: np.ndarray
+    gap_sleeper: np.ndarray
+    end: object = None
+
+    @property
+    def n_dof(self) -> int:
+        return self.K.shape[0]
+
+    @property
+    def n_elements(self) -> int:
+        return len(self.node_x_m) - 1
+
+    def element_dofs(self, e: int) -> np.ndarray:
+        """The 4 rail DOFs (w_i, theta_i, w_j, theta_j) of element e (0-based)."""
+        return np.array([self.rail_w_dof[e], self.rail_theta_dof[e],
+                         self.rail_w_dof[e + 1], self.rail_theta_dof[e + 1]])
+
+    def locate(self, x_m: float) -> tuple[int, float]:
+        """Element index and local coordinate [m] of position x (clipped to the rail)."""
+        L = self.element_length_m
+        e = int(np.clip(np.floor(x_m / L), 0, self.n_elements - 1))
+        return e, float(np.clip(x_m - e * L, 0.0, L))
+
+    def load_vector(self, x_m: float) -> tuple[np.ndarray, np.ndarray]:
+        """DOFs and consistent nodal loads (the shape functions) of a unit point load at x."""
+        e, xl = self.locate(x_m)
+        return self.element_dofs(e), elements.hermite_shape(xl, self.element_length_m)
+
+
+def _dof_numbering(track: Track, n_nodes: int, epb: int):
+    n_s = track.n_sleepers
+    discrete = track.foundation == "discrete"
+    has_sleeper = discrete and track.ballast is not None
+    has_ballast = discrete and track.subgrade is not None
+    w = np.empty(n_nodes, dtype=np.int64)
+    th = np.empty(n_nodes, dtype=np.int64)
+    s_dof = -np.ones(n_s, dtype=np.int64)
+    b_dof = -np.ones(n_s, dtype=np.int64)
+    nxt = 0
+    for node in range(n_nodes):
+        w[node], th[node] = nxt, nxt + 1
+        nxt += 2
+        if discrete and node % epb == 0:
+            k = node // epb
+            if has_sleeper:
+                s_dof[k] = nxt
+                nxt += 1
+            if has_ballast:
+                b_dof[k] = nxt
+                nxt += 1
+    return w, th, s_dof, b_dof, nxt
+
+
+def _rail_element(track: Track, L: float):
+    r = track.rail
+    if track.beam == "timoshenko":
+        ke = elements.timoshenko_stiffness(r.EI_Nm2, r.shear_stiffness_N, L)
+        me = elements.timoshenko_mass(r.mass_kg_per_m, r.rotary_inertia_kg_m, r.EI_Nm2,
+                                      r.shear_stiffness_N, L)
+    else:
+        ke = elements.beam_stiffness(r.EI_Nm2, L)
+        me = elements.beam_mass(r.mass_kg_per_m, L)
+    return ke, me
+
+
+class _Coo:
+    """Collects (row, col, value) triplets of a symmetric matrix."""
+
+    def __init__(self):
+        self.r, self.c, self.v = [], [], []
+
+    def block(self, dofs, mat):
+        dofs = np.asarray(dofs)
+        self.r.append(np.repeat(dofs, len(dofs)))
+        self.c.append(np.tile(dofs, len(dofs)))
+        self.v.append(np.asarray(mat, dtype=float).ravel())
+
+    def spring(self, i, j, k):
+        """Spring k between DOF i and DOF j (j = -1: ground)."""
+        if k == 0.0:
+            return
+        if j < 0:
+            self.block([i], [[k]])
+        else:
+            self.block([i, j], [[k, -k], [-k, k]])
+
+    def mass(self, i, m):
+        if m != 0.0:
+            self.block([i], [[m]])
+
+    def matrix(self, n):
+        if not self.r:
+            return sp.csr_matrix((n, n))
+        return sp.coo_matrix((np.concatenate(self.v), (np.concatenate(self.r), np.concatenate(self.c))),
+                             shape=(n, n)).tocsr()
+
+
+def assemble_track(track: Track) -> TrackModel:
+    """Assemble M, C, K of the track (validated first).  See the module docstring."""
+    validate_track(track)
+    epb = int(track.elements_per_bay)
+    L = track.sleeper_spacing_m / epb
+    n_el = (track.n_sleepers - 1) * epb
+    n_nodes = n_el + 1
+    w, th, s_dof, b_dof, n_dof = _dof_numbering(track, n_nodes, epb)
+    Kc, Mc, Cc = _Coo(), _Coo(), _Coo()
+    ke, me = _rail_element(track, L)
+    r = track.rail
+    ce = r.damping_alpha_per_s * me + r.damping_beta_s * ke
+    for e in range(n_el):
+        d = [w[e], th[e], w[e + 1], th[e + 1]]
+        Kc.block(d, ke)
+        Mc.block(d, me)
+        if np.any(ce):
+            Cc.block(d, ce)
+    gaps = dict(top=[], bottom=[], k=[], c=[], m=[], sleeper=[])
+    if track.foundation == "winkler":
+        kf = elements.foundation_stiffness(track.winkler_modulus_N_per_m2, L)
+        cf = elements.foundation_stiffness(track.winkler_damping_Ns_per_m2, L)
+        for e in range(n_el):
+            d = [w[e], th[e], w[e + 1], th[e + 1]]
+            Kc.block(d, kf)
+            if track.winkler_damping_Ns_per_m2:
+                Cc.block(d, cf)
+    else:
+        sup = supports(track)
+        for k in range(track.n_sleepers):
+            rail = w[k * epb]
+            below_pad = s_dof[k]                       # -1: pad to ground
+            Kc.spring(rail, below_pad, sup.pad_k[k])
+            Cc.spring(rail, below_pad, sup.pad_c[k])
+            if below_pad < 0:
+                continue
+            Mc.mass(below_pad, sup.sleeper_m[k])
+            below_ballast = b_dof[k]
+            if sup.ballast_mode[k] == 0:
+                Kc.spring(below_pad, below_ballast, sup.ballast_k[k])
+                Cc.spring(below_pad, below_ballast, sup.ballast_c[k])
+            elif sup.ballast_mode[k] == 2:
+                for key, val in (("top", below_pad), ("bottom", below_ballast), ("k", sup.ballast_k[k]),
+                                 ("c", sup.ballast_c[k]), ("m", sup.gap_m[k]), ("sleeper", k + 1)):
+                    gaps[key].append(val)
+            if below_ballast >= 0:
+                Mc.mass(below_ballast, sup.ballast_m[k])
+                Kc.spring(below_ballast, -1, sup.subgrade_k[k])
+                Cc.spring(below_ballast, -1, sup.subgrade_c[k])
+    end = None
+    if track.end_treatment == "semi_infinite":
+        from railedu.ends import end_model
+        end = end_model(track)
+        for node in (0, n_nodes - 1):
+            sign = -1.0 if node == 0 else 1.0          # mirror: theta flips sign at the left end
+            mirror = np.diag([1.0, sign])
+            Kc.block([w[node], th[node]], mirror @ end.k_end @ mirror)
+            Cc.block([w[node]], [[end.c_end]])
+    return TrackModel(
+        track=track, node_x_m=np.arange(n_nodes) * L, element_length_m=L,
+        rail_w_dof=w, rail_theta_dof=th, sleeper_dof=s_dof, ballast_dof=b_dof,
+        sleeper_node=np.arange(track.n_sleepers) * epb,
+        M=Mc.matrix(n_dof), C=Cc.matrix(n_dof), K=Kc.matrix(n_dof),
+        gap_top_dof=np.array(gaps["top"], dtype=np.int64),
+        gap_bottom_dof=np.array(gaps["bottom"], dtype=np.int64),
+        gap_k=np.array(gaps["k"], dtype=float), gap_c=np.array(gaps["c"], dtype=float),
+        gap_m=np.array(gaps["m"], dtype=float), gap_sleeper=np.array(gaps["sleeper"], dtype=np.int64),
+        end=end)
+
+
+def _support_damping_per_sleeper(track: Track) -> float:
+    """Series dashpot of the layer chain (upper bound of the static damping) [N s/m]."""
+    cs = [l.c_Ns_per_m for l in (track.pad, track.ballast, track.subgrade) if l is not None]
+    if any(c == 0 for c in cs):
+        return 0.0
+    return 1.0 / sum(1.0 / c for c in cs)
+
+
+def static_point_stiffness_N_per_m(model: TrackModel, x_m: float) -> float:
+    """Static rail stiffness P / w(x) [N/m] under a point load at x (K u = N P)."""
+    dofs, N = model.load_vector(x_m)
+    f = np.zeros(model.n_dof)
+    f[dofs] = N
+    K = model.K.tocsc()
+    free = _constrained_free(model)
+    u = np.zeros(model.n_dof)
+    u[free] = spla.spsolve(K[free][:, free], f[free])
+    return 1.0 / float(N @ u[dofs])
+
+
+def _constrained_free(model: TrackModel) -> np.ndarray:
+    """DOFs with stiffness (a sleeper whose ballast is removed still hangs on its pad)."""
+    diag = model.K.diagonal()
+    return np.flatnonzero(diag > 0)
