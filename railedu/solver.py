@@ -27,6 +27,17 @@ from railedu.track import assemble_track, equivalent_winkler_modulus_N_per_m2
 from railedu.vehicle import vehicle_model
 
 
+#: Damping of a closing ballast gap builds up over the first 10 micrometres of contact, so
+#: the gap force stays continuous (a Hunt-Crossley-like regularisation; see newmark._force).
+GAP_SMOOTHING_M = 1e-5
+
+
+def _chunks(n_steps: int, k: int):
+    """Split steps 0..n into k consecutive spans sharing their end points."""
+    edges = np.unique(np.linspace(0, n_steps, k + 1).astype(int))
+    return list(zip(edges[:-1], edges[1:])) if n_steps > 0 else [(0, 0)]
+
+
 def default_duration_s(sc: Scenario, vm) -> float:
     """Time [s] until the last axle has left the modelled track (or reached its far end)."""
     L = sc.track.length_m
@@ -135,20 +146,26 @@ def simulate(sc: Scenario, progress=None) -> Result:
     env_min = np.full(len(env_dofs), np.inf)
     iters = np.zeros(n_out, dtype=np.int64)
     s = sc.solver
-    status, step, _ = run_newmark(
-        s.dt_s, s.beta, s.gamma, s.contact_tolerance_m, s.max_iterations,
-        system.S_band, system.bandwidth, system.indptr, system.indices, system.kdata, system.cdata,
-        system.Zw, system.W,
-        u_t, v_t, a_t,
-        tm.gap_top_dof, tm.gap_bottom_dof, tm.gap_k, tm.gap_c, tm.gap_m, system.gap_cols, 1e-5,
-        vm.K, vm.C, system.Sv_inv, vm.gravity_N, vm.pitch_per_acceleration, u_v, v_v, a_v,
-        vm.wheel_dof, vm.prescribed_load_N, system.wheel_dofs, system.wheel_N, system.wheel_h,
-        system.offset, system.law, system.C_H, system.k_lin,
-        kin.acceleration_ms2,
-        system.sensors.dofs, system.sensors.N, sens_u, sens_v, sens_a, force, gapf, veh,
-        env_dofs, env_max, env_min, iters)
-    if progress is not None:
-        progress(1.0)
+    chunks = [(0, n_steps)] if progress is None else _chunks(n_steps, 20)
+    for n0, n1 in chunks:
+        span = slice(n0, n1 + 1)
+        status, step, _ = run_newmark(
+            s.dt_s, s.beta, s.gamma, s.contact_tolerance_m, s.max_iterations,
+            system.S_band, system.bandwidth, system.indptr, system.indices, system.kdata, system.cdata,
+            system.Zw, system.W,
+            u_t, v_t, a_t,
+            tm.gap_top_dof, tm.gap_bottom_dof, tm.gap_k, tm.gap_c, tm.gap_m, system.gap_cols, GAP_SMOOTHING_M,
+            vm.K, vm.C, system.Sv_inv, vm.gravity_N, vm.pitch_per_acceleration, u_v, v_v, a_v,
+            vm.wheel_dof, vm.prescribed_load_N, system.wheel_dofs[span], system.wheel_N[span],
+            system.wheel_h[span], system.offset[span], system.law, system.C_H, system.k_lin,
+            kin.acceleration_ms2[span],
+            system.sensors.dofs, system.sensors.N, sens_u[:, span], sens_v[:, span], sens_a[:, span],
+            force[:, span], gapf[:, span], veh[:, span], env_dofs, env_max, env_min, iters[span])
+        step += n0
+        if progress is not None:
+            progress(n1 / max(n_steps, 1))
+        if status:
+            break
     wall = time.perf_counter() - t0
     t_fail = step * s.dt_s
     if status == 1:
