@@ -1,0 +1,5 @@
+import sys
+
+from railedu.cli import main
+
+sys.exit(main())

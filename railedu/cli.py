@@ -1,0 +1,172 @@
+"""The ``railedu`` command.
+
+    railedu simulate SCENARIO --out DIR     recording.csv, summary.json, overview.png
+    railedu static SCENARIO --out DIR       summary.json, deflection.csv, static.png
+    railedu diagnose RECORDING --scenario SCENARIO [--json FILE] [--plot FILE]
+    railedu presets | lab | bench [--json] | validate
+
+Exit status 0 on success, 2 on bad input with one message naming the field, the value
+and what is allowed, 1 when a run fails (diverging, no convergence).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+import warnings
+from pathlib import Path
+
+from railedu.errors import InputError, RailEduWarning, SolverError
+
+
+class _Progress:
+    """A text progress bar on stderr, shown only for runs longer than a couple of seconds."""
+
+    def __init__(self, label: str, after_s: float = 2.0):
+        self.label = label
+        self.t0 = time.perf_counter()
+        self.after = after_s
+        self.shown = False
+
+    def __call__(self, fraction: float) -> None:
+        elapsed = time.perf_counter() - self.t0
+        if elapsed < self.after and fraction < 1.0:
+            return
+        if not self.shown and fraction >= 1.0 and elapsed < self.after:
+            return
+        self.shown = True
+        n = int(30 * fraction)
+        sys.stderr.write(f"\r{self.label} [{'#' * n}{'.' * (30 - n)}] {100 * fraction:5.1f}% {elapsed:6.1f} s")
+        if fraction >= 1.0:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
+
+
+def _out_dir(path: str) -> Path:
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise InputError("--out", path, "must be a directory (it is a file)")
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def cmd_simulate(args) -> int:
+    from railedu.plots import plot_result
+    from railedu.recording import write_recording
+    from railedu.scenario import load_scenario
+    from railedu.solver import simulate
+    sc = load_scenario(args.scenario)
+    out = _out_dir(args.out)
+    res = simulate(sc, progress=_Progress("simulate"))
+    if res.channels:
+        write_recording(res.to_recording(), out / "recording.csv")
+    else:
+        print("note: the scenario has no [[sensors]]: recording.csv holds no channel and is not written",
+              file=sys.stderr)
+    summary = res.summary()
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    fig = plot_result(res)
+    fig.savefig(out / "overview.png", dpi=110)
+    print(f"{sc.name}: {res.n_steps} steps, {res.n_dof} DOFs in {res.wall_s:.2f} s; "
+          f"max rail deflection {summary['max_rail_deflection_envelope_mm']:.3f} mm at sleeper "
+          f"{summary['max_rail_deflection_at_sleeper']}; wrote {out}/")
+    return 0
+
+
+def cmd_static(args) -> int:
+    from railedu.plots import plot_static
+    from railedu.scenario import load_scenario
+    from railedu.solver import static_solve
+    sc = load_scenario(args.scenario)
+    out = _out_dir(args.out)
+    t0 = time.perf_counter()
+    st = static_solve(sc)
+    summary = st.summary()
+    summary["wall_s"] = round(time.perf_counter() - t0, 4)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / "deflection.csv").write_text(st.deflection_line_csv())
+    import matplotlib
+    matplotlib.use("Agg")
+    plot_static(st).savefig(out / "static.png", dpi=110)
+    print(f"{sc.name}: static max rail deflection {summary['max_rail_deflection_envelope_mm']:.3f} mm; wrote {out}/")
+    return 0
+
+
+def cmd_presets(args) -> int:
+    from railedu.presets import presets
+    rows = presets()
+    w = max(len(r[1]) for r in rows)
+    for kind, name, source in rows:
+        print(f"{kind:8s} {name:{w}s}  {source}")
+    return 0
+
+
+def cmd_lab(args) -> int:
+    from railedu.lab import launch_lab
+    return launch_lab()
+
+
+def cmd_bench(args) -> int:
+    from railedu import benchmark
+    return benchmark.main(json_output=args.json)
+
+
+def cmd_validate(args) -> int:
+    from railedu import validation
+    return validation.main(out_path=args.out, reduced=args.reduced)
+
+
+def cmd_diagnose(args) -> int:
+    from railedu import diagnose
+    return diagnose.run_cli(args.recording, args.scenario, json_path=args.json, plot_path=args.plot)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="railedu", description="railway vehicle-track interaction for teaching")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("simulate", help="time integration of a scenario")
+    s.add_argument("scenario")
+    s.add_argument("--out", required=True, help="output directory")
+    s.set_defaults(func=cmd_simulate)
+    s = sub.add_parser("static", help="static equilibrium with the vehicle at its start position")
+    s.add_argument("scenario")
+    s.add_argument("--out", required=True)
+    s.set_defaults(func=cmd_static)
+    s = sub.add_parser("diagnose", help="explain why a recording and a scenario disagree")
+    s.add_argument("recording")
+    s.add_argument("--scenario", required=True)
+    s.add_argument("--json", default=None)
+    s.add_argument("--plot", default=None)
+    s.set_defaults(func=cmd_diagnose)
+    sub.add_parser("presets", help="list every preset with its source").set_defaults(func=cmd_presets)
+    sub.add_parser("lab", help="open JupyterLab on the course notebooks").set_defaults(func=cmd_lab)
+    s = sub.add_parser("bench", help="speed and scaling benchmark")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_bench)
+    s = sub.add_parser("validate", help="write docs/validation.md from the code")
+    s.add_argument("--out", default="docs/validation.md")
+    s.add_argument("--reduced", action="store_true", help="the quick subset the tests run")
+    s.set_defaults(func=cmd_validate)
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", RailEduWarning)
+        warnings.showwarning = lambda msg, cat, *a, **k: print(f"warning: {msg}", file=sys.stderr)
+        try:
+            return int(args.func(args) or 0)
+        except InputError as exc:
+            print(f"railedu {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        except SolverError as exc:
+            print(f"railedu {args.command}: the run failed: {exc}", file=sys.stderr)
+            return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
