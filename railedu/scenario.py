@@ -75,6 +75,11 @@ def validate_scenario(sc: Scenario) -> None:
                          f"must lie in [(gamma + 1/2)^2 / 4, 1/2] = [{0.25 * (0.5 + s.gamma) ** 2:.4f}, 0.5]")
     if s.t_end_s is not None:
         require_positive("solver.t_end_s", s.t_end_s, "s")
+    if sc.contact.law == "rigid" and s.gamma < 0.55:
+        raise InputError("solver.newmark.gamma", s.gamma,
+                         "rigid contact is a constraint and makes the undamped Newmark rule chatter: "
+                         "use gamma >= 0.55 with beta = (gamma + 1/2)^2 / 4, e.g. "
+                         "newmark = { gamma = 0.55, beta = 0.275625 }")
     require_positive("solver.contact_tolerance_m", s.contact_tolerance_m, "m")
 
 

@@ -85,8 +85,10 @@ def _warnings(sc: Scenario, vm, max_speed_ms: float) -> None:
     if rough and vm.n_dof:
         from railedu.contact import hertz_linear_stiffness_N_per_m
         kH = hertz_linear_stiffness_N_per_m(np.mean(vm.static_wheel_load_N), sc.contact.C_H_N_per_m1_5)
+        # P1-type resonance: wheel and the rail mass of one bay on the contact spring
         m_w = min(vm.M[d, d] for d in vm.wheel_dof)
-        w = np.sqrt(kH / m_w)
+        m_r = tr.rail.mass_kg_per_m * tr.sleeper_spacing_m
+        w = np.sqrt(kH * (1.0 / m_w + 1.0 / m_r))
         if w * dt > 1.0:
             warnings.warn(f"solver.dt_s = {dt:g} s does not resolve the wheel-on-contact-spring "
                           f"frequency {w / 2 / np.pi:.0f} Hz excited by the irregularity: impact "
