@@ -57,8 +57,32 @@ class Scenario:
     name: str = "scenario"
 
 
+def validate_sensors(track: Track, sensors) -> None:
+    """Each sensor: a known quantity, on the track, and on a sleeper for sleeper quantities."""
+    from railedu.system import SENSOR_QUANTITIES
+    L = track.length_m
+    for i, s in enumerate(sensors):
+        where = f"sensors[{i}]"
+        if s.quantity not in SENSOR_QUANTITIES:
+            raise InputError(f"{where}.quantity", s.quantity, "allowed: " + ", ".join(SENSOR_QUANTITIES))
+        try:
+            x = float(s.x_m)
+        except (TypeError, ValueError):
+            raise InputError(f"{where}.x_m", s.x_m, "must be a number", "m") from None
+        if not 0.0 <= x <= L:
+            raise InputError(f"{where}.x_m", x, f"lies off the track: allowed 0 to {L:.2f} m", "m")
+        if SENSOR_QUANTITIES[s.quantity][0] == "sleeper":
+            if track.foundation != "discrete" or track.ballast is None:
+                raise InputError(f"{where}.quantity", s.quantity, "this track has no sleeper masses")
+            a = track.sleeper_spacing_m
+            k = int(round(x / a))
+            if abs(k * a - x) > 0.25 * a:
+                raise InputError(f"{where}.x_m", x, f"a sleeper sensor must sit on a sleeper (nearest at {k * a:.2f} m)", "m")
+
+
 def validate_scenario(sc: Scenario) -> None:
     validate_track(sc.track)
+    validate_sensors(sc.track, sc.sensors)
     vm = vehicle_model(sc.vehicle)
     validate_motion(sc.motion)
     validate_contact(sc.contact)
