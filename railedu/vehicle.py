@@ -210,8 +210,10 @@ def rail_vehicle_model(v: RailVehicle) -> VehicleModel:
     require_positive("vehicle.bogie_centres_m", v.bogie_centres_m, "m")
     require_positive("vehicle.axle_spacing_m", v.axle_spacing_m, "m")
     require_positive("vehicle.wheel_radius_m", v.wheel_radius_m, "m")
-    if not isinstance(v.axles_per_bogie, (int, np.integer)) or not 1 <= v.axles_per_bogie <= 4:
-        raise InputError("vehicle.axles_per_bogie", v.axles_per_bogie, "must be 1, 2, 3 or 4")
+    if not isinstance(v.axles_per_bogie, (int, np.integer)) or not 2 <= v.axles_per_bogie <= 4:
+        raise InputError("vehicle.axles_per_bogie", v.axles_per_bogie,
+                         "must be 2, 3 or 4 (one axle cannot hold a bogie's pitch; "
+                         "for a single axle use the quarter_car or moving_mass vehicle)")
     if not 0 < v.share_on_rail <= 1:
         raise InputError("vehicle.share_on_rail", v.share_on_rail, "must be in (0, 1]")
     if v.bogie_centres_m <= (v.axles_per_bogie - 1) * v.axle_spacing_m:
