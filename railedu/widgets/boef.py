@@ -5,7 +5,6 @@ railedu.boef computes, and the plot artists are updated in place.
 """
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 
 import ipywidgets as widgets
@@ -14,6 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from railedu import boef
+from railedu.widgets.figure import grow_to_fit, new_figure, redraw
 
 RESULT_CLASS = "railedu-result"     # CSS class of the result label (for browser tests)
 
@@ -39,22 +39,6 @@ class ExplorerPlotData:
     x_m: np.ndarray
     deflection_mm: np.ndarray
     moment_kNm: np.ndarray
-
-
-def _grow_to_fit(ax, values) -> None:
-    """Widen the y-range of ax so that values fit, with 25 % headroom; never shrink it,
-    so that a shallower curve is seen as shallower. Keeps an inverted axis inverted."""
-    low, high = sorted(ax.get_ylim())
-    vmin, vmax = float(np.min(values)), float(np.max(values))
-    if low <= vmin and vmax <= high:
-        return
-    pad = 0.25 * (vmax - vmin)
-    new = (min(low, vmin - pad), max(high, vmax + pad))
-    ax.set_ylim(new[::-1] if ax.yaxis_inverted() else new)
-
-
-def _ipympl_active() -> bool:
-    return "ipympl" in matplotlib.get_backend().lower()
 
 
 def winkler_explorer(EI_MNm2: float = 6.4, modulus_MPa: float = 50.0,
@@ -84,15 +68,7 @@ def winkler_explorer(EI_MNm2: float = 6.4, modulus_MPa: float = 50.0,
     result_label.add_class(RESULT_CLASS)
 
     x_m = np.linspace(-6.0, 6.0, 1201)
-    if _ipympl_active():
-        import matplotlib.pyplot as plt
-        with plt.ioff():                      # shown once, inside the VBox
-            figure = plt.figure(figsize=(7, 4.2), layout="constrained")
-        figure.canvas.header_visible = False
-        image = None
-    else:
-        figure = Figure(figsize=(7, 4.2), layout="constrained")
-        image = widgets.Image(format="png")
+    figure, view, image = new_figure((7, 4.2))
     ax_w, ax_m = figure.subplots(2, 1, sharex=True)
     (deflection_line,) = ax_w.plot(x_m, np.zeros_like(x_m), color="C0")
     (moment_line,) = ax_m.plot(x_m, np.zeros_like(x_m), color="C3")
@@ -113,24 +89,18 @@ def winkler_explorer(EI_MNm2: float = 6.4, modulus_MPa: float = 50.0,
         P = load_slider.value * 1e3           # kN -> N
         deflection_line.set_ydata(boef.static_deflection_m(x_m, P, EI, k) * 1e3)
         moment_line.set_ydata(boef.bending_moment_Nm(x_m, P, EI, k) / 1e3)
-        _grow_to_fit(ax_w, deflection_line.get_ydata())
-        _grow_to_fit(ax_m, moment_line.get_ydata())
+        grow_to_fit(ax_w, deflection_line.get_ydata())
+        grow_to_fit(ax_m, moment_line.get_ydata())
         result_label.value = (
             f"max deflection = {boef.max_static_deflection_m(P, EI, k) * 1e3:.3f} mm, "
             f"characteristic length = {boef.characteristic_length_m(EI, k):.3f} m, "
             f"max moment = {boef.max_bending_moment_Nm(P, EI, k) / 1e3:.2f} kN m")
-        if image is None:
-            figure.canvas.draw_idle()
-        else:
-            buffer = io.BytesIO()
-            figure.savefig(buffer, format="png", dpi=90)
-            image.value = buffer.getvalue()
+        redraw(figure, image)
 
     for slider in (EI_slider, modulus_slider, load_slider):
         slider.observe(update, names="value")
     update()
 
-    view = figure.canvas if image is None else image
     box = widgets.VBox([EI_slider, modulus_slider, load_slider, result_label, view])
     box.parts = parts
     return box
