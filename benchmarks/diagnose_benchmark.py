@@ -1,0 +1,210 @@
+"""Benchmark of ``railedu diagnose`` on recordings with concealed effects (blind protocol).
+
+Every case is made by railedu.diagnose.synth with a model of higher fidelity than the one
+the diagnosis fits (Timoshenko rail on a finer mesh, other damping, support and pad
+scatter, load scatter, sensor noise, anti-alias filter, resampling, offsets, unknown time
+zero) and effect parameters drawn at random from the seed.  The diagnosis sees only the
+recording and the believed scenario; the answer key is compared afterwards.
+
+    python benchmarks/diagnose_benchmark.py                  # the table of docs/diagnosis.md
+    python benchmarks/diagnose_benchmark.py --quick          # a few cases
+    python benchmarks/diagnose_benchmark.py --calibrate 30   # null Delta BIC for the threshold
+
+Rates carry 95 % Wilson intervals; medians a bootstrap 95 % interval (seeded).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from multiprocessing import Pool
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from railedu.diagnose.synth import EFFECTS  # noqa: E402
+
+SINGLE_SEEDS = (101, 202, 303)
+PAIRS = (("unsupported_sleeper", "wheel_flat"), ("soft_spot", "speed_change"), ("pad_stiffness", "rail_corrugation"),
+         ("unsupported_sleeper_gap", "vehicle_load"), ("sensor_clipping", "unsupported_sleeper"),
+         ("speed_change", "wheel_flat"), ("soft_spot", "rail_corrugation"), ("vehicle_layout", "unsupported_sleeper"))
+NULL_SEEDS = tuple(range(500, 520))
+CALIBRATION_SEEDS = tuple(range(900, 1000))
+LOCAL = ("unsupported_sleeper", "soft_spot")
+
+
+def cases(quick=False):
+    out = []
+    seeds = SINGLE_SEEDS[:1] if quick else SINGLE_SEEDS[:2]
+    for e in EFFECTS:
+        for s in seeds:
+            out.append((s + EFFECTS.index(e), (e,)))
+    for i, p in enumerate(PAIRS[:2] if quick else PAIRS):
+        out.append((700 + i, p))
+    for s in NULL_SEEDS[:3] if quick else NULL_SEEDS:
+        out.append((s, ()))
+    return out
+
+
+def effect_name(e):
+    return {"unsupported_sleeper_gap": "unsupported_sleeper", "vehicle_load": "vehicle_mismatch",
+            "vehicle_layout": "vehicle_mismatch"}.get(e, e)
+
+
+def _rel(a, b):
+    return abs(a - b) / abs(b) if b else float("nan")
+
+
+def parameter_errors(truth, found):
+    """Relative errors of the main parameters of every truly present and found effect."""
+    errs, loc = {}, {}
+    by = {}
+    for f in found:
+        by.setdefault(f["effect"], f)
+    for t in truth["effects"]:
+        f = by.get(t["effect"])
+        if f is None:
+            continue
+        tp, fp = t["parameters"], f["parameters"]
+        e = t["effect"]
+        if e == "unsupported_sleeper":
+            loc[e] = abs(fp["sleeper"] - tp["sleeper"])
+            if tp["gap_mm"] is not None and fp["gap_mm"] is not None:
+                errs[e + ".gap_mm"] = _rel(fp["gap_mm"], tp["gap_mm"])
+        elif e == "soft_spot":
+            loc[e] = abs(0.5 * (fp["from_sleeper"] + fp["to_sleeper"]) - 0.5 * (tp["from_sleeper"] + tp["to_sleeper"]))
+            errs[e + ".stiffness_factor"] = _rel(fp["stiffness_factor"], tp["stiffness_factor"])
+        elif e == "pad_stiffness":
+            errs[e + ".factor"] = _rel(fp["factor"], tp["factor"])
+        elif e == "speed_change":
+            errs[e + ".acceleration_ms2"] = _rel(fp["acceleration_ms2"], tp["acceleration_ms2"])
+        elif e == "wheel_flat":
+            errs[e + ".depth_mm"] = _rel(fp["depth_mm"], tp["depth_mm"])
+            loc["wheel_flat.wheel_correct"] = int(fp["wheel"] == tp["wheel"])
+        elif e == "rail_corrugation":
+            errs[e + ".wavelength_m"] = _rel(fp["wavelength_m"], tp["wavelength_m"])
+            errs[e + ".amplitude_mm"] = _rel(fp["amplitude_mm"], tp["amplitude_mm"])
+        elif e == "sensor_clipping":
+            errs[e + ".limit"] = _rel(fp["limit"], tp["limit"])
+        elif e == "vehicle_mismatch":
+            if "load_factor" in tp and "load_factor" in fp:
+                errs[e + ".load_factor"] = _rel(fp["load_factor"], tp["load_factor"])
+            if "axle_spacing_m" in tp and "axle_spacing_m" in fp:
+                errs[e + ".axle_spacing_m"] = _rel(fp["axle_spacing_m"], tp["axle_spacing_m"])
+                errs[e + ".bogie_centres_m"] = _rel(fp["bogie_centres_m"], tp["bogie_centres_m"])
+    return errs, loc
+
+
+def run_case(args):
+    seed, effects, threshold, max_findings = args
+    from railedu.diagnose import diagnose
+    from railedu.diagnose.synth import generate
+    case = generate(seed, effects)
+    t = time.perf_counter()
+    kw = {} if threshold is None else {"threshold": threshold}
+    rep = diagnose(case.recording, case.scenario, max_findings=max_findings, **kw)
+    wall = time.perf_counter() - t
+    js = rep.to_json()
+    truth_names = sorted({effect_name(e) for e in effects})
+    found = sorted({f["effect"] for f in js["findings"]})
+    errs, loc = parameter_errors(case.truth, js["findings"])
+    return {"name": case.name, "seed": seed, "effects": list(effects), "truth": truth_names, "found": found,
+            "truth_parameters": case.truth["effects"], "found_parameters": [f["parameters"] for f in js["findings"]],
+            "hit": all(t in found for t in truth_names), "n_hit": sum(t in found for t in truth_names),
+            "extra": [f for f in found if f not in truth_names], "rms_reduction": 1 - rep.relative_final_rms,
+            "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
+            "channels": list(case.recording.channels)}
+
+
+def wilson(k, n, z=1.96):
+    if n == 0:
+        return float("nan"), float("nan"), float("nan")
+    p = k / n
+    den = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / den
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return p, max(c - h, 0.0), min(c + h, 1.0)
+
+
+def boot_median(x, seed=0):
+    x = np.asarray([v for v in x if np.isfinite(v)])
+    if len(x) == 0:
+        return float("nan"), float("nan"), float("nan")
+    rng = np.random.default_rng(seed)
+    meds = np.median(rng.choice(x, (2000, len(x))), axis=1)
+    return float(np.median(x)), float(np.percentile(meds, 2.5)), float(np.percentile(meds, 97.5))
+
+
+def table(results) -> str:
+    single = [r for r in results if len(r["effects"]) == 1]
+    pairs = [r for r in results if len(r["effects"]) == 2]
+    nulls = [r for r in results if not r["effects"]]
+    effect_cases = single + pairs
+    rows = []
+
+    def rate(name, k, n, target):
+        p, lo, hi = wilson(k, n)
+        rows.append(f"| {name} | {k}/{n} = {100 * p:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | {target} |")
+    rate("correct effect identified, single-effect cases", sum(r["hit"] for r in single), len(single), ">= 90 %")
+    rate("both effects identified, pairs", sum(r["hit"] for r in pairs), len(pairs), ">= 70 %")
+    rate("finding on a null case (false positive)", sum(bool(r["found"]) for r in nulls), len(nulls), "<= 5 %")
+    rate("spurious extra finding on effect cases", sum(bool(r["extra"]) for r in effect_cases), len(effect_cases),
+         "<= 10 %")
+    locs = [v for r in results for k, v in r["localisation"].items() if k in LOCAL]
+    rate("sleeper-local effects located within +-1 sleeper", sum(v <= 1 for v in locs), len(locs), "all")
+    perrs = [v for r in results for v in r["param_errors"].values() if np.isfinite(v)]
+    rate("fitted parameters within 30 %", sum(v <= 0.3 for v in perrs), len(perrs), "all")
+    m, lo, hi = boot_median([r["rms_reduction"] for r in effect_cases])
+    rows.append(f"| median RMS residual reduction, effect cases | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
+                f"| >= 70 % |")
+    m, lo, hi = boot_median([r["param_errors"][k] for r in results for k in r["param_errors"]])
+    rows.append(f"| median parameter error | {100 * m:.1f} % | {100 * lo:.1f}-{100 * hi:.1f} % | |")
+    w = [r["wall_s"] for r in results]
+    rows.append(f"| runtime per recording (median / max) | {np.median(w):.1f} s / {np.max(w):.1f} s | | <= 60 s |")
+    head = "| metric | value | 95 % interval | target |\n|---|---|---|---|\n"
+    per = ["", "| case | concealed | found | RMS reduction | parameter errors | s |", "|---|---|---|---|---|---|"]
+    for r in results:
+        pe = ", ".join(f"{k.split('.')[-1]} {100 * v:.0f} %" for k, v in r["param_errors"].items())
+        per.append(f"| {r['name']} | {', '.join(r['effects']) or '-'} | {', '.join(r['found']) or '-'} | "
+                   f"{100 * r['rms_reduction']:.0f} % | {pe} | {r['wall_s']:.0f} |")
+    return head + "\n".join(rows) + "\n" + "\n".join(per) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--calibrate", type=int, default=0, help="run N null cases at threshold 0, print Delta BIC")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--json", default=None, help="write the per-case results here")
+    ap.add_argument("--markdown", default=None, help="write the table here")
+    args = ap.parse_args(argv)
+    if args.calibrate:
+        jobs = [(s, (), 0.0, 1) for s in CALIBRATION_SEEDS[:args.calibrate]]
+    else:
+        jobs = [(s, e, None, 3) for s, e in cases(args.quick)]
+    t0 = time.perf_counter()
+    results = []
+    with Pool(args.jobs) as pool:
+        for i, r in enumerate(pool.imap(run_case, jobs)):
+            results.append(r)
+            print(f"[{i + 1}/{len(jobs)}] {r['name']}: found {r['found']} ({r['wall_s']:.0f} s)", flush=True)
+    print(f"total {time.perf_counter() - t0:.0f} s")
+    if args.calibrate:
+        d = sorted(max([l["delta_bic"] for l in r["log"]] or [float("-inf")]) for r in results)
+        print("null round-1 Delta BIC (full solver), sorted:", [round(x, 1) for x in d])
+        print("95th percentile:", np.percentile(d, 95))
+    else:
+        text = table(results)
+        print(text)
+        if args.markdown:
+            Path(args.markdown).write_text(text, encoding="utf-8")
+    if args.json:
+        Path(args.json).write_text(json.dumps(results, indent=1, default=float), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()

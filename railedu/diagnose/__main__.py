@@ -1,0 +1,5 @@
+import sys
+
+from railedu.diagnose.cli import main
+
+sys.exit(main())

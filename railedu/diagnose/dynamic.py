@@ -1,0 +1,176 @@
+"""Hypotheses that only the full solver can fit: wheel flats and rail corrugation.
+
+Both leave the quasi-static response alone and act through the wheel-rail contact, so
+they are searched with railedu.solver directly, and only after their signature test has
+found them in the residual r = y - f(current model):
+
+* wheel flat: the high-passed residual (above ``FLAT_HIGHPASS_HZ``) in the windows where
+  each wheel is within ``WINDOW_M`` of a sensor; a flat strikes with one wheel only, so
+  one wheel's window holds at least ``FLAT_RATIO`` times the median energy of the others.
+  Where it strikes follows from the time of the burst and that wheel's position.
+* corrugation: the spectrum of the residual during the passages shows a line at
+  f0 = v / wavelength at least ``LINE_RATIO`` times the median level, away from the
+  harmonics k v / a of the sleeper passing frequency (a the sleeper spacing).
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from railedu.vehicle import vehicle_model
+from railedu.diagnose.align import lowpass
+from railedu.diagnose.fit import Candidate, minimise_1d
+from railedu.diagnose.problem import wheel_positions
+
+FLAT_HIGHPASS_HZ = 40.0
+WINDOW_M = 1.2
+FLAT_RATIO = 4.0
+LINE_RATIO = 25.0
+PROBE_AMPLITUDE_MM = 0.03
+
+
+def _residual(fitter):
+    p = fitter.problem
+    return np.where(fitter.scorer.usable, p.y - fitter.state.full, 0.0)
+
+
+def wheel_windows(problem, model):
+    """(n_c, n_w, n_t) True where wheel j is within WINDOW_M of sensor c."""
+    vm = vehicle_model(model.scenario.vehicle)
+    xw = wheel_positions(problem, model.kin, vm.axle_offsets_m)
+    return np.abs(xw.T[None, :, :] - problem.x_m[:, None, None]) < WINDOW_M, xw
+
+
+def flat_signature(fitter):
+    """(wheel, impact_x_m, ratio) of the strongest single-wheel burst, or None."""
+    p = fitter.problem
+    fs = 1.0 / p.recording.dt_s
+    r = _residual(fitter)
+    hf = r - np.array([lowpass(rc, FLAT_HIGHPASS_HZ, fs) for rc in r])
+    win, xw = wheel_windows(p, fitter.state.model)
+    n_w = win.shape[1]
+    if n_w < 3:
+        return None
+    best = None
+    for c in range(p.n_channels):
+        E = np.array([np.mean(hf[c][win[c, j]] ** 2) if win[c, j].any() else 0.0 for j in range(n_w)])
+        j = int(np.argmax(E))
+        others = np.delete(E, j)
+        ratio = E[j] / max(np.median(others), 1e-30)
+        if best is None or ratio > best[2]:
+            idx = np.flatnonzero(win[c, j])
+            k = idx[np.argmax(np.abs(hf[c][idx]))]
+            best = (j + 1, float(xw[k, j]), float(ratio))
+    if best is None or best[2] < FLAT_RATIO:
+        return None
+    return best
+
+
+def fit_wheel_flat(fitter, structure=None):
+    sig = flat_signature(fitter) if structure is None else structure
+    if sig is None:
+        return None
+    wheel, x_imp, ratio = sig
+    st = fitter.state
+    R = vehicle_model(st.model.scenario.vehicle).wheel_radius_m
+
+    def make(depth, x):
+        length = 1e3 * np.sqrt(8 * R * depth * 1e-3)
+        return replace(st.model, flats=st.model.flats + ((wheel, float(depth), float(length), float(x)),))
+    cache = {}
+
+    def f(ld, x=x_imp):
+        key = (round(ld, 4), round(x, 4))
+        if key not in cache:
+            cache[key] = fitter.objective(fitter.full(make(np.exp(ld), x)))
+        return cache[key]
+    grid = np.log([0.3, 0.8, 1.6])
+    vals = [f(g) for g in grid]
+    i = int(np.argmin(vals))
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, 2)]
+    ld, fx = minimise_1d(f, lo, hi, 0.04) if hi > lo else (grid[i], vals[i])
+    for dx in (-0.06, 0.06):
+        fd = f(ld, x_imp + dx)
+        if fd < fx:
+            fx, x_imp = fd, x_imp + dx
+    model = make(np.exp(ld), x_imp)
+    pred = fitter.full(model)
+    params = {"wheel": int(wheel), "depth_mm": round(float(np.exp(ld)), 3)}
+    return Candidate("wheel_flat", "wheel_flat", params, model, fitter.objective(pred), pred, 3,
+                     intervals={}, notes=(f"strikes the rail near x = {x_imp:.2f} m; burst energy "
+                                          f"{ratio:.0f} times that of the other wheels",),
+                     structure=(wheel, x_imp, ratio), confirmed=True)
+
+
+def corrugation_signature(fitter):
+    """(f0 [Hz], wavelength [m], line ratio) of the strongest line in the residual, or None."""
+    p = fitter.problem
+    fs = 1.0 / p.recording.dt_s
+    r = _residual(fitter)
+    win, _ = wheel_windows(p, fitter.state.model)
+    kin = fitter.state.model.kin
+    v = float(np.mean(np.abs(kin[1] + 2 * kin[2] * p.t_s)))
+    a = p.scenario.track.sleeper_spacing_m
+    best = None
+    for c in range(p.n_channels):
+        w = win[c].any(axis=0).astype(float)
+        if w.sum() < 64:
+            continue
+        seg = r[c] * w
+        n = 1 << int(np.ceil(np.log2(len(seg) * 4)))
+        P = np.abs(np.fft.rfft(seg - seg.mean(), n)) ** 2
+        f = np.fft.rfftfreq(n, 1.0 / fs)
+        band = (f > 30.0) & (f < min(0.9 * p.cutoff_hz[c], 0.33 * fs))
+        harm = np.abs(f / (v / a) - np.round(f / (v / a))) * (v / a) < 0.04 * f
+        ok = band & ~harm
+        if ok.sum() < 10:
+            continue
+        k = np.flatnonzero(ok)[np.argmax(P[ok])]
+        ratio = P[k] / max(np.median(P[band]), 1e-30)
+        if best is None or ratio > best[2]:
+            best = (float(f[k]), v / float(f[k]), float(ratio))
+    if best is None or best[2] < LINE_RATIO or not 0.03 <= best[1] <= 1.0:
+        return None
+    return best
+
+
+def fit_corrugation(fitter, structure=None):
+    sig = corrugation_signature(fitter) if structure is None else structure
+    if sig is None:
+        return None
+    f0, lam0, ratio = sig
+    st = fitter.state
+    p = fitter.problem
+
+    def solve(lam):
+        base = fitter.state.full
+        rs = fitter.full(replace(st.model, corrugation=(lam, PROBE_AMPLITUDE_MM, 0.0))) - base
+        rc = fitter.full(replace(st.model, corrugation=(lam, 0.0, PROBE_AMPLITUDE_MM))) - base
+
+        def res(x):
+            return _weighted(fitter, base + x[0] * rs + x[1] * rc)
+        sol = least_squares(res, [0.0, 0.0], max_nfev=20)
+        a, b = sol.x * PROBE_AMPLITUDE_MM
+        pred = base + sol.x[0] * rs + sol.x[1] * rc
+        return fitter.objective(pred), a, b
+    trials = {}
+    for lam in (lam0 * 0.985, lam0, lam0 * 1.015):
+        trials[lam] = solve(lam)
+    lam = min(trials, key=lambda k: trials[k][0])
+    _, a, b = trials[lam]
+    model = replace(st.model, corrugation=(lam, float(a), float(b)))
+    pred = fitter.full(model)
+    amp = float(np.hypot(a, b))
+    params = {"wavelength_m": round(float(lam), 4), "amplitude_mm": round(amp, 4)}
+    return Candidate("rail_corrugation", "rail_corrugation", params, model, fitter.objective(pred), pred, 3,
+                     intervals={"wavelength_m": [round(lam0 * 0.985, 4), round(lam0 * 1.015, 4)]},
+                     notes=(f"a line at {f0:.0f} Hz in the residual, {ratio:.0f} times the median level; "
+                            f"at {p.kin.B * 3.6:.0f} km/h that is a wavelength of {lam:.3f} m",),
+                     structure=(f0, lam, ratio), confirmed=True)
+
+
+def _weighted(fitter, prediction):
+    from railedu.diagnose.hypotheses import weighted_residuals
+    return weighted_residuals(fitter, prediction)

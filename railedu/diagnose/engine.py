@@ -1,0 +1,168 @@
+"""The diagnosis: align, check, then add effects one at a time while they pay for themselves.
+
+    report = diagnose(recording, scenario)
+
+1. Sensors first (railedu.diagnose.sensors): clipped and frozen samples are excluded and
+   reported; offsets and drift are free nuisance terms.
+2. Kinematics before mechanics (railedu.diagnose.align): passage times give the speed;
+   the baseline is the believed scenario at the measured constant speed, its timing
+   refined on the waveforms.
+3. Forward selection (railedu.diagnose.select): every hypothesis of the catalogue is
+   fitted on the surrogate; the best one of the kinematics-and-vehicle group is tried
+   first, then the best of all; it is simulated with railedu.solver, refined once, and
+   accepted when its Delta BIC exceeds the calibrated threshold.  The model is refitted
+   after every accepted change, and the search stops when nothing more pays (at most
+   ``MAX_FINDINGS`` effects).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from railedu.diagnose import dynamic, hypotheses as H
+from railedu.diagnose.align import fit_kinematics
+from railedu.diagnose.fit import Fitter, State
+from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
+from railedu.diagnose.select import ACCEPT_DELTA_BIC, build_scorer
+from railedu.vehicle import vehicle_model
+
+MAX_FINDINGS = 3
+AMBIGUITY_MARGIN = 10.0
+
+CATALOGUE = (
+    H.Hypothesis("speed_change", "speed_change", 0, "the train was accelerating or braking", H.fit_speed_change),
+    H.Hypothesis("vehicle_layout", "vehicle_mismatch", 0, "the axles are not where the believed vehicle has them",
+                 H.fit_vehicle_layout),
+    H.Hypothesis("vehicle_load", "vehicle_mismatch", 1, "the axle load is not the believed one", H.fit_vehicle_load),
+    H.Hypothesis("unsupported_sleeper", "unsupported_sleeper", 1,
+                 "a sleeper hangs from the rail with a gap under it (voided ballast)", H.fit_unsupported),
+    H.Hypothesis("soft_spot", "soft_spot", 1, "the ballast and subgrade are soft over several sleepers",
+                 H.fit_soft_spot),
+    H.Hypothesis("pad_stiffness", "pad_stiffness", 1, "the rail pads are stiffer or softer than believed", H.fit_pad),
+    H.Hypothesis("wheel_flat", "wheel_flat", 1, "a wheel has a flat that strikes the rail once per revolution",
+                 dynamic.fit_wheel_flat),
+    H.Hypothesis("rail_corrugation", "rail_corrugation", 1,
+                 "the rail head is corrugated (a periodic irregularity)", dynamic.fit_corrugation),
+)
+
+#: Pairs that some channel sets cannot separate, and the sensor that would.
+CONFUSABLE = {
+    frozenset({"pad_stiffness", "vehicle_load"}): "a sleeper deflection sensor next to a rail deflection sensor "
+                                                  "(the pad's compression is their difference)",
+    frozenset({"pad_stiffness", "soft_spot"}): "a sleeper deflection sensor (a pad shows in rail minus sleeper "
+                                               "deflection, the ballast in the sleeper's own)",
+    frozenset({"soft_spot", "unsupported_sleeper"}): "a sleeper deflection or acceleration sensor on the suspect "
+                                                     "sleeper",
+    frozenset({"vehicle_load", "soft_spot"}): "a second deflection sensor a few metres away (a load change shows "
+                                              "everywhere, a soft spot only locally)",
+    frozenset({"vehicle_load", "unsupported_sleeper"}): "a second deflection sensor a few metres away",
+}
+
+
+def _refine_kinematics(fitter, model):
+    """Least-squares (A, B) of the constant-speed baseline on the surrogate."""
+    A, B, C = model.kin
+
+    def res(x):
+        return H.weighted_residuals(fitter, fitter.surrogate(replace(model, kin=(x[0], x[1], C))))
+    sol = least_squares(res, [A, B], x_scale=[0.01, 0.01 * abs(B)], diff_step=[1e-7, 1e-6], max_nfev=30)
+    return replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
+
+
+def _state(problem, scorer, model, full=None):
+    full = predict_full(problem, model) if full is None else full
+    return State(model, full, predict_qs(problem, model), scorer.objective(problem, full))
+
+
+def baseline(problem, progress=None):
+    """The believed scenario at the measured constant speed: (scorer, state)."""
+    sc = problem.scenario
+    vm = vehicle_model(sc.vehicle)
+    k = fit_kinematics(problem.passages, problem.sign * vm.axle_offsets_m, accelerate=False) or problem.kin
+    model = Model(sc, (k.A, k.B, 0.0))
+    full = predict_full(problem, model)
+    scorer = build_scorer(problem, model, full, predict_qs)
+    fitter = Fitter(problem, scorer, _state(problem, scorer, model, full))
+    model = _refine_kinematics(fitter, model)
+    full = predict_full(problem, model)
+    scorer = build_scorer(problem, model, full, predict_qs)
+    return scorer, _state(problem, scorer, model, full)
+
+
+def confirm(problem, scorer, hyp, cand, fitter):
+    """Simulate a surrogate candidate with the solver and refine it once (defect correction)."""
+    if cand.confirmed:
+        return cand
+    full = fitter.full(cand.model)
+    first = replace(cand, prediction=full, obj=scorer.objective(problem, full), confirmed=True)
+    f2 = Fitter(problem, scorer, State(cand.model, full, predict_qs(problem, cand.model), first.obj))
+    again = hyp.fit(f2, structure=cand.structure)
+    if again is None:
+        return first
+    full2 = f2.full(again.model)
+    fitter.n_full += f2.n_full
+    second = replace(again, prediction=full2, obj=scorer.objective(problem, full2), confirmed=True)
+    return second if second.obj < first.obj else first
+
+
+def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA_BIC,
+             max_findings: int = MAX_FINDINGS):
+    """Diagnose a recording against a believed scenario; returns a railedu.diagnose.report.Report."""
+    from railedu.diagnose.report import make_report
+    t_start = time.perf_counter()
+    say = progress or (lambda msg, frac: None)
+    say("checking sensors and aligning the passage", 0.02)
+    problem = build_problem(recording, scenario)
+    say("simulating the believed model", 0.08)
+    scorer, state = baseline(problem)
+    base_state = state
+    accepted, log, ambiguities = [], [], []
+    n_full = 3
+    for round_ in range(max_findings):
+        fitter = Fitter(problem, scorer, state)
+        taken = {a[1].key for a in accepted}
+        found = None
+        tried = []
+        for group in (0, 1):
+            cands = []
+            for i, hyp in enumerate(h for h in CATALOGUE if h.group <= group and h.key not in taken):
+                say(f"round {round_ + 1}: trying {hyp.key}", min(0.1 + 0.8 * (round_ + (i + 1) / 9) / MAX_FINDINGS, 0.9))
+                if any(t[0].key == hyp.key for t in tried):
+                    cands.append(next(t for t in tried if t[0].key == hyp.key))
+                    continue
+                c = hyp.fit(fitter)
+                if c is not None:
+                    cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
+            tried = cands
+            cands.sort(key=lambda t: -t[2])
+            for hyp, c, dbic in cands[:2]:
+                if dbic <= threshold:
+                    break
+                c = confirm(problem, scorer, hyp, c, fitter)
+                dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
+                log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
+                            "delta_bic_surrogate": round(float(dbic), 1), "delta_bic": round(float(dbic_full), 1)})
+                if dbic_full > threshold:
+                    found = (hyp, c, dbic_full, state)
+                    for h2, c2, d2 in cands:
+                        pair = frozenset({hyp.key, h2.key})
+                        if h2.key != hyp.key and pair in CONFUSABLE and d2 > dbic - AMBIGUITY_MARGIN:
+                            ambiguities.append({"finding": hyp.key, "alternative": h2.key,
+                                                "alternative_parameters": c2.parameters,
+                                                "delta_bic_gap": round(float(dbic - d2), 1),
+                                                "sensor_that_would_settle_it": CONFUSABLE[pair]})
+                    break
+            if found:
+                break
+        n_full += fitter.n_full
+        if not found:
+            break
+        hyp, c, dbic, before = found
+        accepted.append((hyp, c, dbic, before))
+        state = State(c.model, c.prediction, predict_qs(problem, c.model), c.obj)
+    say("writing the report", 0.95)
+    return make_report(problem, scorer, base_state, state, accepted, ambiguities, log,
+                       wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold)

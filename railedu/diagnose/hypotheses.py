@@ -1,0 +1,287 @@
+"""The catalogue of physics a model may have left out: each a model extension, a signature
+test and a fit of bounded, physically meaningful parameters.
+
+=====================  ===========================================  ==============================
+effect                 model extension (railedu objects)            parameters (bounds)
+=====================  ===========================================  ==============================
+speed_change           constant acceleration x_1 = A + B t + C t^2  acceleration (|a| <= 3 m/s^2)
+vehicle_mismatch       axle layout (axle_spacing_m,                 layout: spacing 1-4 m, bogie
+                       bogie_centres_m) or axle load (car body       centres 5-25 m; load factor
+                       mass so that every wheel load scales)         0.45-2
+unsupported_sleeper    Defect("unsupported_sleeper"): no ballast,   sleeper near a sensor; gap
+                       or a ballast gap that closes under load      0.02-3 mm or never closed
+soft_spot              Defect("soft_spot"): ballast and subgrade    2-6 sleepers; factor 0.05-0.85
+                       stiffness times a factor
+pad_stiffness          Defect("pad_stiffness", sleeper=None)        factor 0.15-6
+wheel_flat             WheelFlat on one wheel (length sqrt(8 R d))  wheel; depth 0.1-4 mm
+rail_corrugation       r(x) = a sin(2 pi x / l) + b cos(2 pi x / l)  wavelength 0.03-1 m,
+                                                                    amplitude <= 0.5 mm
+sensor_clipping        (railedu.diagnose.sensors: clipped samples   channel, limit
+                       are excluded from every fit)
+=====================  ===========================================  ==============================
+
+Signature tests say where an effect would show, before it is fitted: a support defect
+changes the deflection of every axle near one place along the track; pads change the rail
+deflection but hardly the sleeper's; a load change scales all deflections alike; a speed
+change stretches the time between passages as the train goes on; a wheel flat strikes
+with one wheel only, as a short broadband burst; corrugation is a spectral line at
+f = v / wavelength that is not a harmonic of the sleeper passing frequency v / a.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from railedu.track import Defect
+from railedu.vehicle import MovingLoad, MovingMass, QuarterCar, RailVehicle, vehicle_model
+from railedu.diagnose.align import lowpass
+from railedu.diagnose.fit import Candidate, interval_1d, minimise_1d
+from railedu.diagnose.problem import Model, wheel_positions
+
+NEAR_SENSOR_M = 2.5
+
+
+@dataclass(frozen=True)
+class Hypothesis:
+    """One catalogue entry: key, effect name, group (0: kinematics and vehicle, tested
+    first; 1: track and wheels), plain-word description, and its fit function."""
+    key: str
+    effect: str
+    group: int
+    plain: str
+    fit: object
+
+
+# --------------------------------------------------------------------------- helpers
+
+def with_defect(model: Model, defect: Defect) -> Model:
+    tr = model.scenario.track
+    return replace(model, scenario=replace(model.scenario, track=replace(tr, defects=tr.defects + (defect,))))
+
+
+def near_sleepers(problem, reach_m=NEAR_SENSOR_M) -> list:
+    tr = problem.scenario.track
+    a = tr.sleeper_spacing_m
+    return [k for k in range(1, tr.n_sleepers + 1) if np.min(np.abs(problem.x_m - (k - 1) * a)) <= reach_m]
+
+
+def weighted_residuals(fitter, prediction):
+    """Residuals scaled by the current misfit level of each channel (for least squares)."""
+    p = fitter.problem
+    _, _, sig, _ = fitter.scorer.evaluate(p, fitter.state.full)
+    nu = fitter.scorer.n_eff / fitter.scorer.n_use
+    out = [np.sqrt(nu[c]) * (p.y[c] - prediction[c])[fitter.scorer.usable[c]] / sig[c] for c in range(p.n_channels)]
+    return np.concatenate(out)
+
+
+def scaled_vehicle(vehicle, factor: float):
+    """The vehicle with every static wheel load times ``factor`` (car-body mass for a rail vehicle)."""
+    if isinstance(vehicle, RailVehicle):
+        n_w = 2 * vehicle.axles_per_bogie
+        total = vehicle.carbody_mass_kg + 2 * vehicle.bogie_mass_kg + n_w * vehicle.wheel_mass_kg
+        body = factor * total - 2 * vehicle.bogie_mass_kg - n_w * vehicle.wheel_mass_kg
+        return replace(vehicle, carbody_mass_kg=max(body, 1.0))
+    if isinstance(vehicle, MovingLoad):
+        return replace(vehicle, wheel_load_N=tuple(np.atleast_1d(vehicle.wheel_load_N) * factor))
+    if isinstance(vehicle, MovingMass):
+        return replace(vehicle, wheel_load_N=vehicle.wheel_load_N * factor)
+    if isinstance(vehicle, QuarterCar):
+        return replace(vehicle, body_mass_kg=vehicle.body_mass_kg * factor)
+    return vehicle
+
+
+def min_load_factor(vehicle) -> float:
+    if isinstance(vehicle, RailVehicle):
+        n_w = 2 * vehicle.axles_per_bogie
+        total = vehicle.carbody_mass_kg + 2 * vehicle.bogie_mass_kg + n_w * vehicle.wheel_mass_kg
+        return max(0.45, 1.05 * (2 * vehicle.bogie_mass_kg + n_w * vehicle.wheel_mass_kg) / total)
+    return 0.45
+
+
+# --------------------------------------------------------------------------- kinematics and vehicle
+
+def fit_speed_change(fitter, structure=None):
+    p, st = fitter.problem, fitter.state
+    A, B, C = st.model.kin
+    c0 = p.kin.C if structure is None else C
+
+    def res(x):
+        return weighted_residuals(fitter, fitter.surrogate(replace(st.model, kin=(x[0], x[1], x[2]))))
+    sol = least_squares(res, [A, B, c0], x_scale=[0.01, 0.01 * abs(B), 0.05], diff_step=[1e-7, 1e-6, 1e-3],
+                        bounds=([-np.inf, -np.inf, -1.5], [np.inf, np.inf, 1.5]), max_nfev=40)
+    kin = tuple(float(v) for v in sol.x)
+    model = replace(st.model, kin=kin)
+    pred = fitter.surrogate(model)
+    acc = 2 * kin[2] * p.sign
+    t_first = p.passages.times_s[0][0] if len(p.passages.times_s[0]) else p.t_s[0]
+    t_last = max((tt[-1] for tt in p.passages.times_s if len(tt)), default=p.t_s[-1])
+    v0 = abs(kin[1] + 2 * kin[2] * t_first)
+    v1 = abs(kin[1] + 2 * kin[2] * t_last)
+    J = sol.jac
+    try:
+        cov = np.linalg.inv(J.T @ J)
+        sa = 2 * np.sqrt(max(cov[2, 2], 0.0)) * 1.96
+    except np.linalg.LinAlgError:
+        sa = float("nan")
+    params = {"v_start_kmh": round(v0 * 3.6, 2), "v_end_kmh": round(v1 * 3.6, 2), "acceleration_ms2": round(acc, 3)}
+    return Candidate("speed_change", "speed_change", params, model, fitter.objective(pred), pred, 1,
+                     intervals={"acceleration_ms2": [round(acc - sa, 3), round(acc + sa, 3)]},
+                     structure="kinematics")
+
+
+def fit_vehicle_layout(fitter, structure=None):
+    p, st = fitter.problem, fitter.state
+    veh = st.model.scenario.vehicle
+    if not isinstance(veh, RailVehicle):
+        return None
+    A, B, C = st.model.kin
+    starts = [(veh.axle_spacing_m, veh.bogie_centres_m)]
+    from railedu.diagnose.align import fit_kinematics
+    vm = vehicle_model(veh)
+    if structure is None and len(set(np.round(p.x_m, 3))) >= 2:
+        free = fit_kinematics(p.passages, p.sign * vm.axle_offsets_m, free_offsets=True)
+        if free is not None:
+            o = np.abs(free.offsets_m)
+            n = veh.axles_per_bogie
+            if len(o) == 2 * n and n >= 2:
+                spacing = float(np.mean(np.concatenate([np.diff(o[:n]), np.diff(o[n:])])))
+                centres = float(np.mean(o[n:]) - np.mean(o[:n]))
+                if 0.8 < spacing < 5 and centres > (n - 1) * spacing:
+                    starts.append((spacing, centres))
+    best = None
+
+    def make(x):
+        v = replace(veh, axle_spacing_m=float(x[0]), bogie_centres_m=float(x[1]))
+        return replace(st.model, scenario=replace(st.model.scenario, vehicle=v), kin=(x[2], x[3], C))
+    for s, c in starts:
+        def res(x):
+            if x[1] <= (veh.axles_per_bogie - 1) * x[0] + 0.5:
+                return 1e3 * np.ones(sum(fitter.scorer.n_use.astype(int)))
+            return weighted_residuals(fitter, fitter.surrogate(make(x)))
+        sol = least_squares(res, [s, c, A, B], x_scale=[0.05, 0.1, 0.01, 0.01 * abs(B)],
+                            diff_step=[1e-4, 1e-4, 1e-7, 1e-6],
+                            bounds=([1.0, 5.0, -np.inf, -np.inf], [4.0, 25.0, np.inf, np.inf]), max_nfev=40)
+        model = make(sol.x)
+        pred = fitter.surrogate(model)
+        obj = fitter.objective(pred)
+        if best is None or obj < best[0]:
+            best = (obj, model, pred, sol.x)
+    obj, model, pred, x = best
+    params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
+                        f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",
+              "axle_spacing_m": round(float(x[0]), 3), "bogie_centres_m": round(float(x[1]), 3)}
+    return Candidate("vehicle_layout", "vehicle_mismatch", params, model, obj, pred, 2, structure="layout")
+
+
+def fit_vehicle_load(fitter, structure=None):
+    st = fitter.state
+    veh = st.model.scenario.vehicle
+    w0 = float(np.mean(vehicle_model(veh).static_wheel_load_N))
+
+    def make(lf):
+        return replace(st.model, scenario=replace(st.model.scenario, vehicle=scaled_vehicle(veh, float(np.exp(lf)))))
+    lo, hi = np.log(min_load_factor(veh)), np.log(2.0)
+    f = lambda lf: fitter.sur_obj(make(lf))  # noqa: E731
+    x, fx = minimise_1d(f, lo, hi, 0.005)
+    model = make(x)
+    pred = fitter.surrogate(model)
+    a, b = interval_1d(f, x, fx, lo, hi)
+    w1 = float(np.mean(vehicle_model(model.scenario.vehicle).static_wheel_load_N))
+    params = {"detail": f"axle load {w1 / w0:.2f} times the believed one ({w1 / 1e3:.1f} kN per wheel on the "
+                        f"modelled rail, believed {w0 / 1e3:.1f} kN)", "load_factor": round(w1 / w0, 4)}
+    return Candidate("vehicle_load", "vehicle_mismatch", params, model, fx, pred, 1,
+                     intervals={"load_factor": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
+                     structure="load")
+
+
+# --------------------------------------------------------------------------- supports
+
+def fit_unsupported(fitter, structure=None):
+    p, st = fitter.problem, fitter.state
+    cands = [structure] if structure is not None else near_sleepers(p)
+    never = []
+    for k in cands:
+        m = with_defect(st.model, Defect("unsupported_sleeper", sleeper=k, gap_mm=None))
+        never.append((fitter.sur_obj(m), k))
+    never.sort()
+    best = (never[0][0], never[0][1], None)
+    from railedu.diagnose import quasistatic
+    for obj_k, k in never[:3]:
+        f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
+                                                                   gap_mm=float(np.exp(lg)))))
+        lg, fg = minimise_1d(f, np.log(0.02), np.log(3.0), 0.02)
+        if fg < best[0]:
+            best = (fg, k, float(np.exp(lg)))
+    obj, k, gap = best
+    notes, intervals = [], {}
+    if gap is not None:
+        m = with_defect(st.model, Defect("unsupported_sleeper", sleeper=k, gap_mm=gap))
+        il = quasistatic.influence_lines(m.scenario.track, p.quantities, p.x_m)
+        vm = vehicle_model(m.scenario.vehicle)
+        travel = quasistatic.sleeper_travel_m(il, wheel_positions(p, m.kin, vm.axle_offsets_m),
+                                              vm.static_wheel_load_N).max() * 1e3
+        f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
+                                                                   gap_mm=float(np.exp(lg)))))
+        a, b = interval_1d(f, np.log(gap), obj, np.log(0.02), np.log(3.0))
+        if gap >= 0.97 * travel:
+            notes.append(f"the axles never close the gap: it is at least {travel:.2f} mm (only a lower bound "
+                         "can be given)")
+            gap = None
+            intervals["gap_mm"] = [round(float(np.exp(a)), 3), None]
+        else:
+            intervals["gap_mm"] = [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]
+    if gap is None:
+        never_obj = min(o for o, kk in never if kk == k)
+        obj = min(obj, never_obj)
+        intervals.setdefault("gap_mm", [None, None])
+    near = sorted(kk for o, kk in never if o <= never[0][0] + 2 * 3.84)
+    intervals["sleeper"] = [min(near + [k]), max(near + [k])]
+    model = with_defect(st.model, Defect("unsupported_sleeper", sleeper=k, gap_mm=gap))
+    pred = fitter.surrogate(model)
+    params = {"sleeper": int(k), "gap_mm": None if gap is None else round(gap, 3)}
+    return Candidate("unsupported_sleeper", "unsupported_sleeper", params, model, fitter.objective(pred), pred,
+                     2, intervals=intervals, notes=tuple(notes), structure=k)
+
+
+def fit_soft_spot(fitter, structure=None):
+    p, st = fitter.problem, fitter.state
+    near = near_sleepers(p, NEAR_SENSOR_M + 1.0)
+    n = p.scenario.track.n_sleepers
+    spans = [structure] if structure is not None else [(a, a + L - 1) for a in near for L in range(2, 7)
+                                                       if a + L - 1 <= n]
+
+    def make(span, lf):
+        return with_defect(st.model, Defect("soft_spot", from_sleeper=span[0], to_sleeper=span[1],
+                                            stiffness_factor=float(np.exp(lf))))
+    coarse = sorted((fitter.sur_obj(make(s, np.log(0.35))), s) for s in spans)
+    best = None
+    for _, s in coarse[:4]:
+        f = lambda lf, s=s: fitter.sur_obj(make(s, lf))  # noqa: E731
+        x, fx = minimise_1d(f, np.log(0.05), np.log(0.85), 0.01)
+        if best is None or fx < best[0]:
+            best = (fx, s, x, f)
+    fx, s, x, f = best
+    a, b = interval_1d(f, x, fx, np.log(0.05), np.log(0.85))
+    model = make(s, x)
+    pred = fitter.surrogate(model)
+    params = {"from_sleeper": int(s[0]), "to_sleeper": int(s[1]), "stiffness_factor": round(float(np.exp(x)), 3)}
+    return Candidate("soft_spot", "soft_spot", params, model, fitter.objective(pred), pred, 3,
+                     intervals={"stiffness_factor": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
+                     structure=s)
+
+
+def fit_pad(fitter, structure=None):
+    st = fitter.state
+    make = lambda lf: with_defect(st.model, Defect("pad_stiffness", sleeper=None,  # noqa: E731
+                                                   factor=float(np.exp(lf))))
+    f = lambda lf: fitter.sur_obj(make(lf))  # noqa: E731
+    lo, hi = np.log(0.15), np.log(6.0)
+    x, fx = minimise_1d(f, lo, hi, 0.005)
+    a, b = interval_1d(f, x, fx, lo, hi)
+    model = make(x)
+    pred = fitter.surrogate(model)
+    return Candidate("pad_stiffness", "pad_stiffness", {"factor": round(float(np.exp(x)), 3)}, model, fx, pred, 1,
+                     intervals={"factor": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
+                     structure="all")

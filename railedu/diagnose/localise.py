@@ -1,0 +1,81 @@
+"""Where the residual lives: in time (which axle over which sensor), along the track (which
+sleeper), in frequency (which band) and against load (linear or not).
+
+* axle x sensor: RMS of the residual r = y - f while wheel j is within WINDOW_M of
+  sensor c, divided by the RMS of the recorded signal there (n_w, n_c).
+* along the track: the discrepancy term of railedu.diagnose.select fits a log-stiffness
+  delta_k to every sleeper's support near the sensors, with the prior of the normal
+  scatter (15 %); exp(delta_k) is the apparent support stiffness relative to the model.
+  A sleeper far below 1 is where the model is too stiff.
+* bands: share of the residual energy in each band of ``BANDS_HZ``.
+* load: the recorded signal regressed on the model's, y = a m + b m^2 / max|m| over the
+  samples where m exceeds 20 % of its peak; nonlinearity = b / (a + b) (a gap that closes
+  under load, or lost contact, makes it large).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from railedu.diagnose.dynamic import wheel_windows
+
+BANDS_HZ = ((0.0, 10.0), (10.0, 30.0), (30.0, 60.0), (60.0, 150.0), (150.0, 600.0))
+
+
+def axle_sensor_matrix(problem, model, residual) -> np.ndarray:
+    win, _ = wheel_windows(problem, model)
+    n_c, n_w, _ = win.shape
+    out = np.full((n_w, n_c), np.nan)
+    for c in range(n_c):
+        for j in range(n_w):
+            w = win[c, j] & problem.usable[c]
+            if w.sum() > 4:
+                sig = np.sqrt(np.mean(problem.y[c][w] ** 2))
+                out[j, c] = np.sqrt(np.mean(residual[c][w] ** 2)) / max(sig, 1e-12)
+    return out
+
+
+def along_track(problem, scorer, prediction) -> dict:
+    """{sleeper: apparent support stiffness factor} from the discrepancy term."""
+    _, delta, _, _ = scorer.evaluate(problem, prediction)
+    out = {}
+    for lab, d in zip(scorer.labels, delta):
+        if lab.startswith("support log-stiffness"):
+            out[int(lab.rsplit(" ", 1)[1])] = float(np.exp(d))
+    return out
+
+
+def frequency_bands(problem, residual) -> dict:
+    fs = 1.0 / problem.recording.dt_s
+    out = {}
+    for c, name in enumerate(problem.channels):
+        r = np.where(problem.usable[c], residual[c], 0.0)
+        P = np.abs(np.fft.rfft(r - r.mean())) ** 2
+        f = np.fft.rfftfreq(len(r), 1.0 / fs)
+        tot = P.sum() or 1.0
+        out[name] = {f"{a:.0f}-{b:.0f} Hz": round(float(P[(f >= a) & (f < b)].sum() / tot), 3)
+                     for a, b in BANDS_HZ if a < problem.cutoff_hz[c]}
+    return out
+
+
+def load_scaling(problem, prediction) -> dict:
+    out = {}
+    for c, name in enumerate(problem.channels):
+        if not problem.quantities[c].endswith("deflection_mm"):
+            continue
+        m = prediction[c]
+        peak = float(np.max(np.abs(m))) or 1.0
+        sel = problem.usable[c] & (np.abs(m) > 0.2 * peak)
+        if sel.sum() < 8:
+            continue
+        X = np.column_stack([m[sel], m[sel] ** 2 / peak])
+        (a, b), *_ = np.linalg.lstsq(X, problem.y[c][sel], rcond=None)
+        out[name] = {"gain": round(float(a + b), 3), "nonlinearity": round(float(b / (a + b)) if a + b else 0.0, 3)}
+    return out
+
+
+def localise(problem, scorer, model, prediction) -> dict:
+    r = problem.y - prediction
+    return {"axle_by_sensor": axle_sensor_matrix(problem, model, r),
+            "support_factor_by_sleeper": along_track(problem, scorer, prediction),
+            "bands": frequency_bands(problem, r),
+            "load_scaling": load_scaling(problem, prediction)}

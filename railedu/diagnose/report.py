@@ -1,0 +1,235 @@
+"""The diagnosis report: JSON of the design notes, a text a student can read, and plots.
+
+``Report.to_json()`` gives the ``railedu-diagnosis/1`` document (baseline_rms, final_rms,
+findings with effect, parameters, where, rms_reduction, evidence, explanation; plus
+intervals, alignment, sensor checks, localisation, what cannot be told apart and the
+search log).  ``Report.summary()`` is the plain-word text; ``Report.plot(path)`` draws
+every channel before and after, and the residual by axle and sensor.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from railedu.diagnose.localise import localise
+from railedu.diagnose.sensors import ChannelCheck
+from railedu.vehicle import vehicle_model
+
+FORMAT = "railedu-diagnosis/1"
+
+EXPLAIN = {
+    "unsupported_sleeper": "the model left out a gap under sleeper {sleeper}: it hangs from the rail and the rail "
+                           "deflects more as each axle rolls over it",
+    "soft_spot": "the model left out soft ballast and subgrade under sleepers {from_sleeper} to {to_sleeper} "
+                 "(stiffness {stiffness_factor} times the believed one)",
+    "pad_stiffness": "the model's rail pads are {factor} times too {word}",
+    "speed_change": "the train did not run at one speed: it went from {v_start_kmh} to {v_end_kmh} km/h "
+                    "({acceleration_ms2} m/s^2) while passing the sensors",
+    "wheel_flat": "the model left out a flat of {depth_mm} mm on wheel {wheel}, which strikes the rail once per "
+                  "revolution",
+    "rail_corrugation": "the model left out rail corrugation of wavelength {wavelength_m} m and amplitude "
+                        "{amplitude_mm} mm",
+    "sensor_clipping": "the sensor {channel} saturates at {limit}: those samples are left out; this is a sensor "
+                       "fault, not track physics",
+    "vehicle_mismatch": "the vehicle is not the believed one: {detail}",
+}
+
+
+@dataclass(frozen=True)
+class Finding:
+    effect: str
+    parameters: dict
+    where: dict
+    rms_reduction: float
+    evidence: str
+    explanation: str
+    intervals: dict = field(default_factory=dict)
+    delta_bic: float | None = None
+
+    def to_dict(self) -> dict:
+        return {"effect": self.effect, "parameters": self.parameters, "where": self.where,
+                "rms_reduction": round(float(self.rms_reduction), 4), "evidence": self.evidence,
+                "explanation": self.explanation, "intervals": self.intervals,
+                "delta_bic": None if self.delta_bic is None else round(float(self.delta_bic), 1)}
+
+
+@dataclass(frozen=True)
+class Report:
+    """The outcome of ``diagnose``; arrays for the plots are kept alongside the JSON fields."""
+    baseline_rms: dict
+    final_rms: dict
+    findings: tuple
+    alignment: dict
+    sensor_checks: tuple
+    localisation: dict
+    cannot_tell_apart: tuple
+    search_log: tuple
+    threshold: float
+    runtime_s: float
+    t_s: np.ndarray = field(repr=False, default=None)
+    recorded: np.ndarray = field(repr=False, default=None)
+    before: np.ndarray = field(repr=False, default=None)
+    after: np.ndarray = field(repr=False, default=None)
+    channels: tuple = ()
+
+    def to_json(self) -> dict:
+        loc = dict(self.localisation)
+        loc["axle_by_sensor"] = {"rows": "axle (front first)", "columns": list(self.channels),
+                                 "relative_rms": np.round(loc["axle_by_sensor"], 4).tolist()}
+        loc["support_factor_by_sleeper"] = {str(k): round(v, 3) for k, v in loc["support_factor_by_sleeper"].items()}
+        return {"format": FORMAT, "baseline_rms": self.baseline_rms, "final_rms": self.final_rms,
+                "findings": [f.to_dict() for f in self.findings], "alignment": self.alignment,
+                "sensor_checks": [{"channel": c.channel, "note": c.note(), "offset": round(c.offset, 6),
+                                   "drift": round(c.drift, 6), "clipped_samples": c.clipped_samples,
+                                   "dropout_samples": c.dropout_samples} for c in self.sensor_checks],
+                "localisation": loc, "cannot_tell_apart": list(self.cannot_tell_apart),
+                "search_log": list(self.search_log), "accept_delta_bic": self.threshold,
+                "runtime_s": round(self.runtime_s, 2)}
+
+    def write_json(self, path) -> None:
+        from pathlib import Path
+        Path(path).write_text(json.dumps(self.to_json(), indent=2), encoding="utf-8")
+
+    @property
+    def effects(self) -> list:
+        return [f.effect for f in self.findings]
+
+    def summary(self) -> str:
+        lines = []
+        a = self.alignment
+        lines.append(f"Alignment: {a['n_passages']} axle passages; speed {a['speed_kmh']:.1f} km/h "
+                     f"(believed {a['believed_speed_kmh']:.1f}); acceleration {a['acceleration_ms2']:+.2f} m/s^2 "
+                     "from the passage times alone.")
+        for c in self.sensor_checks:
+            if c.note() != "ok":
+                lines.append(f"Sensor {c.channel}: {c.note()}.")
+        if not self.findings:
+            lines.append("No finding: nothing the catalogue knows explains the residual better than the normal "
+                         "sleeper-to-sleeper scatter of a real track.")
+        for f in self.findings:
+            lines.append(f"{f.explanation[0].upper()}{f.explanation[1:]}. Evidence: {f.evidence}.")
+        for amb in self.cannot_tell_apart:
+            lines.append(f"Cannot be told apart with these channels: {amb['finding']} and {amb['alternative']} "
+                         f"(Delta BIC gap {amb['delta_bic_gap']}); {amb['sensor_that_would_settle_it']} would settle it.")
+        b = np.sqrt(np.mean([v**2 for v in self.baseline_rms.values()]))
+        e = np.sqrt(np.mean([v**2 for v in self.final_rms.values()]))
+        per = "; ".join(f"{k}: {self.baseline_rms[k]:.4g} -> {self.final_rms[k]:.4g}" for k in self.baseline_rms)
+        lines.append(f"RMS residual per channel, believed model -> final model: {per}.")
+        if self.findings:
+            lines.append(f"After adding {', '.join(self.effects)} the RMS residual fell by "
+                         f"{100 * (1 - self.relative_final_rms):.0f} % (mean over channels of the relative RMS).")
+        del b, e
+        return "\n".join(lines)
+
+    @property
+    def relative_final_rms(self) -> float:
+        r = [self.final_rms[k] / self.baseline_rms[k] for k in self.baseline_rms if self.baseline_rms[k] > 0]
+        return float(np.sqrt(np.mean(np.square(r)))) if r else 1.0
+
+    def plot(self, path=None):
+        from railedu.diagnose.plots import plot_report
+        return plot_report(self, path)
+
+
+def _rms(problem, pred):
+    out = {}
+    for c, name in enumerate(problem.channels):
+        u = problem.usable[c]
+        out[name] = round(float(np.sqrt(np.mean((problem.y[c] - pred[c])[u] ** 2))), 6)
+    return out
+
+
+def _rel(problem, before, after):
+    r = []
+    for c in range(problem.n_channels):
+        u = problem.usable[c]
+        rb = np.sum((problem.y[c] - before[c])[u] ** 2)
+        ra = np.sum((problem.y[c] - after[c])[u] ** 2)
+        r.append(ra / rb if rb > 0 else 1.0)
+    return 1.0 - float(np.sqrt(np.mean(r)))
+
+
+def _where(problem, cand):
+    p = cand.parameters
+    kin = cand.model.kin
+    a = problem.scenario.track.sleeper_spacing_m
+    vm = vehicle_model(cand.model.scenario.vehicle)
+
+    def times_at(x):
+        from railedu.diagnose.align import KinematicFit
+        k = KinematicFit(kin[0], kin[1], kin[2], np.zeros(1), False, 0, 0, ())
+        t0 = k.time_at(x)
+        t1 = k.time_at(x + problem.sign * vm.length_m)
+        return [round(float(min(t0, t1)), 4), round(float(max(t0, t1)), 4)]
+    if cand.effect == "unsupported_sleeper":
+        x = (p["sleeper"] - 1) * a
+    elif cand.effect == "soft_spot":
+        x = 0.5 * (p["from_sleeper"] + p["to_sleeper"] - 2) * a
+    elif cand.effect == "wheel_flat":
+        x = float(cand.structure[1])
+    else:
+        return {"x_m": [round(float(problem.x_m.min()), 2), round(float(problem.x_m.max()), 2)],
+                "t_s": [round(float(problem.t_s[0]), 4), round(float(problem.t_s[-1]), 4)]}
+    return {"x_m": round(float(x), 3), "t_s": times_at(x)}
+
+
+def _explain(effect, params):
+    p = dict(params)
+    if effect == "pad_stiffness":
+        f = p["factor"]
+        p = {"factor": round(f if f >= 1 else 1 / f, 2), "word": "soft" if f >= 1 else "stiff"}
+    try:
+        return EXPLAIN[effect].format(**p)
+    except (KeyError, IndexError):
+        return effect
+
+
+def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s, n_full, threshold) -> Report:
+    findings = []
+    for c in problem.checks:
+        if c.clipped:
+            i = problem.channels.index(c.channel)
+            raw = problem.recording.data[i][problem.window] - c.offset
+            full = float(np.sqrt(np.mean((raw - final.full[i]) ** 2)))
+            use = float(np.sqrt(np.mean((raw - final.full[i])[problem.usable[i]] ** 2)))
+            lim = c.clip_limits[0]
+            params = {"channel": c.channel, "limit": round(float(lim), 6)}
+            findings.append(Finding("sensor_clipping", params, {"x_m": Recording_x(c.channel), "t_s": None},
+                                    1.0 - use / full if full > 0 else 0.0,
+                                    f"{c.clipped_samples} samples held exactly at {lim:.4g}, far more than any "
+                                    "value just inside it", _explain("sensor_clipping", params)))
+    prev = base.full
+    for hyp, cand, dbic, before in accepted:
+        red = _rel(problem, before.full, cand.prediction)
+        notes = "; ".join(cand.notes)
+        ev = (f"Delta BIC = {dbic:.0f} (threshold {threshold:.0f}, effective samples {scorer.n_eff_total:.0f}); "
+              f"relative RMS residual down by {100 * red:.0f} %" + (f"; {notes}" if notes else ""))
+        findings.append(Finding(cand.effect, cand.parameters, _where(problem, cand), red, ev,
+                                _explain(cand.effect, cand.parameters), cand.intervals, dbic))
+        prev = cand.prediction
+    del prev
+    k = problem.kin
+    t_mid = float(np.mean(problem.t_s))
+    vm = vehicle_model(problem.scenario.vehicle)
+    from railedu.motion import kinematics
+    believed = float(kinematics(problem.scenario.motion, np.array([0.0])).speed_ms[0]) * 3.6
+    alignment = {"speed_kmh": abs(float(base.model.kin[1] + 2 * base.model.kin[2] * t_mid)) * 3.6,
+                 "believed_speed_kmh": believed,
+                 "acceleration_ms2": float(2 * k.C * problem.sign),
+                 "first_axle_at_first_sensor_s": round(float(k.time_at(problem.x_m[0])), 5),
+                 "timing_rms_ms": round(1e3 * k.rms_timing_s, 3) if np.isfinite(k.rms_timing_s) else None,
+                 "n_passages": int(k.n_passages), "believed_axles": int(vm.n_wheels),
+                 "passages": [{"channel": c, "axle": j, "t_s": t, "speed_kmh": round(v * 3.6 * problem.sign, 2)}
+                              for c, j, t, v in k.table]}
+    loc = localise(problem, scorer, base.model, base.full)
+    loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
+                                                          ["axle_by_sensor"]))}
+    return Report(_rms(problem, base.full), _rms(problem, final.full), tuple(findings), alignment,
+                  tuple(problem.checks), loc, tuple(ambiguities), tuple(log), threshold, wall_s,
+                  problem.t_s, problem.y, base.full, final.full, problem.channels)
+
+
+def Recording_x(name):  # noqa: N802
+    return float(name.partition("@")[2])
