@@ -99,6 +99,18 @@ def parameter_errors(truth, found):
     return errs, loc
 
 
+def run_null_statistic(seed):
+    from railedu.diagnose.engine import round_one_statistics
+    from railedu.diagnose.synth import generate
+    case = generate(seed, ())
+    t = time.perf_counter()
+    stats = round_one_statistics(case.recording, case.scenario)
+    confirmed = {k: v for k, v in stats.items() if "surrogate" not in k}
+    best = max(confirmed, key=confirmed.get)
+    return {"name": case.name, "found": [best], "max_delta_bic": confirmed[best], "stats": stats,
+            "wall_s": time.perf_counter() - t}
+
+
 def run_case(args):
     seed, effects, threshold, max_findings = args
     from railedu.diagnose import diagnose
@@ -183,19 +195,19 @@ def main(argv=None):
     ap.add_argument("--markdown", default=None, help="write the table here")
     args = ap.parse_args(argv)
     if args.calibrate:
-        jobs = [(s, (), 0.0, 1) for s in CALIBRATION_SEEDS[:args.calibrate]]
+        jobs, fn = list(CALIBRATION_SEEDS[:args.calibrate]), run_null_statistic
     else:
-        jobs = [(s, e, None, 3) for s, e in cases(args.quick)]
+        jobs, fn = [(s, e, None, 3) for s, e in cases(args.quick)], run_case
     t0 = time.perf_counter()
     results = []
     with Pool(args.jobs) as pool:
-        for i, r in enumerate(pool.imap(run_case, jobs)):
+        for i, r in enumerate(pool.imap(fn, jobs)):
             results.append(r)
             print(f"[{i + 1}/{len(jobs)}] {r['name']}: found {r['found']} ({r['wall_s']:.0f} s)", flush=True)
     print(f"total {time.perf_counter() - t0:.0f} s")
     if args.calibrate:
-        d = sorted(max([l["delta_bic"] for l in r["log"]] or [float("-inf")]) for r in results)
-        print("null round-1 Delta BIC (full solver), sorted:", [round(x, 1) for x in d])
+        d = sorted(r["max_delta_bic"] for r in results)
+        print("null round-1 largest Delta BIC (full solver), sorted:", [round(x, 1) for x in d])
         print("95th percentile:", np.percentile(d, 95))
     else:
         text = table(results)

@@ -9,8 +9,10 @@ found them in the residual r = y - f(current model):
   one wheel's window holds at least ``FLAT_RATIO`` times the median energy of the others.
   Where it strikes follows from the time of the burst and that wheel's position.
 * corrugation: the spectrum of the residual during the passages shows a line at
-  f0 = v / wavelength at least ``LINE_RATIO`` times the median level, away from the
-  harmonics k v / a of the sleeper passing frequency (a the sleeper spacing).
+  f0 = v / wavelength above ``LINE_MIN_HZ``, at least ``LINE_RATIO`` times the median
+  level, and more than ``HARMONIC_BAND`` (relative) away from the harmonics k v / a of the
+  sleeper passing frequency (a the sleeper spacing): the discrete supports themselves
+  excite those, so a corrugation of wavelength a / k cannot be told from them.
 """
 from __future__ import annotations
 
@@ -27,7 +29,9 @@ from railedu.diagnose.problem import wheel_positions
 FLAT_HIGHPASS_HZ = 40.0
 WINDOW_M = 1.2
 FLAT_RATIO = 4.0
-LINE_RATIO = 25.0
+LINE_RATIO = 100.0
+LINE_MIN_HZ = 50.0
+HARMONIC_BAND = 0.08
 PROBE_AMPLITUDE_MM = 0.03
 
 
@@ -122,8 +126,8 @@ def corrugation_signature(fitter):
         n = 1 << int(np.ceil(np.log2(len(seg) * 4)))
         P = np.abs(np.fft.rfft(seg - seg.mean(), n)) ** 2
         f = np.fft.rfftfreq(n, 1.0 / fs)
-        band = (f > 30.0) & (f < min(0.9 * p.cutoff_hz[c], 0.33 * fs))
-        harm = np.abs(f / (v / a) - np.round(f / (v / a))) * (v / a) < 0.04 * f
+        band = (f > LINE_MIN_HZ) & (f < min(0.9 * p.cutoff_hz[c], 0.33 * fs))
+        harm = np.abs(f / (v / a) - np.round(f / (v / a))) * (v / a) < HARMONIC_BAND * f
         ok = band & ~harm
         if ok.sum() < 10:
             continue

@@ -166,3 +166,25 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
     say("writing the report", 0.95)
     return make_report(problem, scorer, base_state, state, accepted, ambiguities, log,
                        wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold)
+
+
+def round_one_statistics(recording, scenario, n_confirm: int = 3) -> dict:
+    """{hypothesis: Delta BIC} of the first round, the best ``n_confirm`` by the surrogate
+    simulated with the solver: the statistic whose null distribution calibrates the threshold."""
+    problem = build_problem(recording, scenario)
+    scorer, state = baseline(problem)
+    fitter = Fitter(problem, scorer, state)
+    cands = []
+    for hyp in CATALOGUE:
+        c = hyp.fit(fitter)
+        if c is not None:
+            cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
+    cands.sort(key=lambda t: -t[2])
+    out = {}
+    for hyp, c, d in cands:
+        if len(out) < n_confirm:
+            c = confirm(problem, scorer, hyp, c, fitter)
+            out[hyp.key] = float(scorer.delta_bic(state.obj, c.obj, c.n_params))
+        else:
+            out[hyp.key + " (surrogate)"] = float(d)
+    return out

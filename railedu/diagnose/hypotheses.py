@@ -131,10 +131,35 @@ def fit_speed_change(fitter, structure=None):
                      structure="kinematics")
 
 
+LAYOUT_MIN_DEVIATION_M = 0.1
+PATTERN_MIN_DEVIATION = 0.02
+
+
+def layout_signature(problem, vehicle) -> bool:
+    """Do the passage times contradict the believed axle layout?  With two sensor positions
+    the offsets are measured (deviation > LAYOUT_MIN_DEVIATION_M); with one, the pattern of
+    intervals between passages (share of each interval, deviation > PATTERN_MIN_DEVIATION)."""
+    from railedu.diagnose.align import fit_kinematics
+    vm = vehicle_model(vehicle)
+    o = vm.axle_offsets_m
+    counts = [len(tt) for tt in problem.passages.times_s]
+    if any(n_ != len(o) for n_ in counts if n_):
+        return True
+    if len(set(np.round(problem.x_m, 3))) >= 2:
+        free = fit_kinematics(problem.passages, problem.sign * o, free_offsets=True)
+        if free is not None:
+            return bool(np.max(np.abs(np.abs(free.offsets_m) - o)) > LAYOUT_MIN_DEVIATION_M)
+    for tt in problem.passages.times_s:
+        if len(tt) == len(o):
+            d = np.diff(tt) / np.ptp(tt)
+            return bool(np.max(np.abs(d - np.diff(o) / np.ptp(o))) > PATTERN_MIN_DEVIATION)
+    return False
+
+
 def fit_vehicle_layout(fitter, structure=None):
     p, st = fitter.problem, fitter.state
     veh = st.model.scenario.vehicle
-    if not isinstance(veh, RailVehicle):
+    if not isinstance(veh, RailVehicle) or (structure is None and not layout_signature(p, veh)):
         return None
     A, B, C = st.model.kin
     starts = [(veh.axle_spacing_m, veh.bogie_centres_m)]

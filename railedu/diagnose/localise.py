@@ -39,7 +39,7 @@ def along_track(problem, scorer, prediction) -> dict:
     _, delta, _, _ = scorer.evaluate(problem, prediction)
     out = {}
     for lab, d in zip(scorer.labels, delta):
-        if lab.startswith("support log-stiffness"):
+        if lab.startswith("support log-stiffness, sleeper"):
             out[int(lab.rsplit(" ", 1)[1])] = float(np.exp(d))
     return out
 

@@ -98,10 +98,11 @@ def _check_inputs(recording, sc: Scenario):
     t = np.linspace(0.0, t_end, 2001)
     x1 = kinematics(m, t).x_m
     for name, x in zip(recording.channels, xs):
-        reach = (x1 >= x) if m.sign > 0 else (x1 <= x)
-        if not reach.any():
+        wheels = x1[:, None] - m.sign * vm.axle_offsets_m[None, :]
+        passes = (wheels.min(axis=0) <= x) & (wheels.max(axis=0) >= x)
+        if not passes.any():
             raise InputError("scenario motion", f"start_x_m = {m.start_x_m}, direction {m.direction}",
-                             f"the vehicle never reaches the sensor {name} within the scenario "
+                             f"no axle of the vehicle ever reaches the sensor {name} within the scenario "
                              f"({t_end:.2f} s); move start_x_m or change direction")
     return tuple(quantities), np.array(xs)
 

@@ -8,7 +8,8 @@ findings.  Their effect on the channels is linear to first order,
     y = f(theta) + J delta + e,    delta ~ N(0, diag(s^2)),    e_c ~ N(0, sigma_c^2 / nu_c)
 
 with J (n_samples, n_delta) the sensitivities d y / d delta from the quasi-static surrogate
-(columns: each sleeper's support and pad log-stiffness near the sensors, each axle's
+(columns: each sleeper's support and pad log-stiffness near the sensors, their common
+mean (the believed track stiffness is itself known to about 15 %), each axle's
 log-load, a time shift, a speed scale, and a free offset and drift per channel), s the prior
 standard deviations in ``PRIOR``, sigma_c the misfit level of channel c (at least its
 noise and ``FLOOR_REL`` of its signal) and nu_c = n_eff_c / n_c the share of independent
@@ -38,7 +39,8 @@ from railedu.diagnose import quasistatic
 from railedu.diagnose.align import lowpass
 
 #: Prior standard deviations of the discrepancy terms (log factors are natural logs).
-PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0.03, "offset": 1e3, "drift": 1e3}
+PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0.03, "offset": 1e3, "drift": 1e3,
+         "global_support": 0.15, "global_pad": 0.15}
 FLOOR_REL = 0.01
 #: Calibrated on healthy simulated tracks (see the module docstring and docs/diagnosis.md).
 ACCEPT_DELTA_BIC = 40.0
@@ -128,6 +130,7 @@ def _columns(problem, base_model, predict_qs):
             if np.min(np.abs(problem.x_m - (k - 1) * a)) <= SCATTER_REACH_M]
     step = 0.1
     for kind, attr in (("support", "ballast_k_factors"), ("pad", "pad_k_factors")):
+        glob = 0.0
         for k in near:
             f = np.ones(track.n_sleepers)
             if getattr(track, attr) is not None:
@@ -140,8 +143,13 @@ def _columns(problem, base_model, predict_qs):
                 kw["subgrade_k_factors"] = tuple(g)
             m = replace(base_model, scenario=replace(base_model.scenario, track=replace(track, **kw)))
             cols.append((predict_qs(problem, m) - q0) / step)
+            glob = glob + cols[-1]
             labels.append(f"{kind} log-stiffness, sleeper {k}")
             sig.append(PRIOR[kind])
+        # the believed mean stiffness itself is uncertain: a column moving all near sleepers together
+        cols.append(glob)
+        labels.append(f"{kind} log-stiffness, all sleepers near the sensors")
+        sig.append(PRIOR["global_" + kind])
     vm = vehicle_model(base_model.scenario.vehicle)
     il = quasistatic.influence_lines(track, problem.quantities, problem.x_m)
     from railedu.diagnose.problem import wheel_positions

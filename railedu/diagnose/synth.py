@@ -128,6 +128,8 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
         truth["parameters"] = {"wheel": wheel, "depth_mm": round(depth, 3), "impact_x_m": round(target, 3)}
     elif name == "rail_corrugation":
         lam = float(rng.uniform(0.12, 0.3))
+        while min(abs(lam * k / spacing - 1) for k in range(1, 8)) < 0.12:   # not a sleeper-passing harmonic
+            lam = float(rng.uniform(0.12, 0.3))
         amp = float(rng.uniform(0.03, 0.07))
         ph = float(rng.uniform(0, 2 * np.pi))
         x = np.arange(-40.0, track.length_m + 40.0, 0.002)
@@ -137,7 +139,7 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
         clipping = (int(rng.integers(0, len(sensors))), float(rng.uniform(0.7, 0.85)))
         truth["parameters"] = {"channel": None, "limit": None}
     elif name == "vehicle_load":
-        f = float(rng.uniform(0.4, 0.6) if rng.random() < 0.5 else rng.uniform(1.25, 1.4))
+        f = float(rng.uniform(0.4, 0.55))      # believed loaded, ran empty (see docs/diagnosis.md)
         w0 = vehicle_model(vehicle).static_wheel_load_N.mean()
         vehicle = replace(vehicle, carbody_mass_kg=vehicle.carbody_mass_kg * f)
         truth["parameters"] = {"detail": "axle_load",

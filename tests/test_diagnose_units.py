@@ -1,0 +1,96 @@
+"""Pieces of the diagnosis, each against a number known without the diagnosis itself."""
+import numpy as np
+import pytest
+
+from railedu import presets
+from railedu.diagnose import quasistatic, sensors
+from railedu.diagnose.align import Passages, fit_kinematics
+from railedu.diagnose.select import integrated_autocorrelation
+
+
+def _bumps(n=4000, seed=0, quantise=None):
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 1, n)
+    y = sum(np.exp(-((t - c) / 0.02) ** 2) for c in (0.3, 0.4, 0.7, 0.8)) + 0.005 * rng.standard_normal(n)
+    if quantise:
+        y = np.round(y / quantise) * quantise
+    return y
+
+
+def test_clipping_found_where_a_sensor_saturates_and_only_there():
+    y = _bumps()
+    c, _ = sensors.check_channel("rail_deflection_mm@1.00", np.minimum(y, 0.8))
+    assert c.clipped and c.clip_limits == (0.8,)
+    # noisy smooth peaks, and the same peaks quantised to 1 um as an ADC gives: no clipping
+    for signal in (y, _bumps(quantise=1e-3)):
+        c, usable = sensors.check_channel("rail_deflection_mm@1.00", signal)
+        assert not c.clipped and usable.all()
+
+
+def test_offset_and_frozen_samples_are_reported_not_fitted():
+    y = _bumps() + 0.3
+    y[2000:2050] = y[2000]
+    c, usable = sensors.check_channel("rail_deflection_mm@1.00", y)
+    assert c.offset == pytest.approx(0.3, abs=0.01)       # noise 0.005: the median of 200 samples
+    assert c.dropout_samples >= 50 and not usable[2000:2050].any()
+
+
+def test_kinematics_recover_speed_and_acceleration_from_passage_times():
+    # first axle x1(t) = 2 + 25 t - 0.6 t^2 (braking at 1.2 m/s^2); axles 0, 2.5, 17, 19.5 m behind
+    offsets = np.array([0.0, 2.5, 17.0, 19.5])
+    xs = np.array([17.4, 19.2])
+    times = []
+    for x in xs:
+        tt = [np.roots([-0.6, 25.0, 2.0 - x - o]).min() for o in offsets]
+        times.append(np.array(sorted(t for t in tt if t > 0)))
+    k = fit_kinematics(Passages(("a@17.40", "b@19.20"), xs, tuple(times)), offsets)
+    assert k.acceleration_ms2 == pytest.approx(-1.2, rel=1e-6)     # exact data: exact fit
+    assert k.speed_at(0.0) == pytest.approx(25.0, rel=1e-9)
+    free = fit_kinematics(Passages(("a@17.40", "b@19.20"), xs, tuple(times)), offsets, free_offsets=True)
+    assert free.offsets_m == pytest.approx(offsets, abs=1e-6)     # the layout measured from two sensors
+
+
+def test_influence_line_matches_the_static_solver():
+    """Maxwell-Betti: the deflection at the sensor under a load at x equals the static solution."""
+    from dataclasses import replace
+    from railedu.motion import Motion
+    from railedu.scenario import Scenario, Sensor
+    from railedu.solver import static_solve
+    from railedu.track import Defect
+    track = replace(presets.zakeri2020_track(), defects=(Defect("unsupported_sleeper", sleeper=30, gap_mm=None),))
+    veh = presets.zakeri2020_moving_loads(wheel_load_N=(1e5,), axles_m=(0.0,))
+    il = quasistatic.influence_lines(track, ("rail_deflection_mm", "sleeper_deflection_mm"), (17.4, 17.4))
+    for x in (16.5, 17.4, 18.9):
+        st = static_solve(Scenario(track=track, vehicle=veh, motion=Motion(speed_kmh=50, start_x_m=x),
+                                   sensors=(Sensor("rail_deflection_mm", 17.4), Sensor("sleeper_deflection_mm", 17.4))))
+        y = quasistatic.deflection_m(il, np.array([[x]]), np.array([1e5]))[:, 0] * 1e3
+        assert y == pytest.approx(st.channel_values, rel=1e-8)    # same matrices, same linear solve
+
+
+def test_gap_that_closes_is_piecewise_linear_in_the_load():
+    from dataclasses import replace
+    from railedu.track import Defect
+    track = replace(presets.zakeri2020_track(), defects=(Defect("unsupported_sleeper", sleeper=30, gap_mm=0.3),))
+    il = quasistatic.influence_lines(track, ("sleeper_deflection_mm",), (17.4,))
+    x = np.array([[17.4]])
+    small = quasistatic.deflection_m(il, x, np.array([1e4]))[0, 0]
+    big = quasistatic.deflection_m(il, x, np.array([2e5]))[0, 0]
+    travel = quasistatic.sleeper_travel_m(il, x, np.array([1e4]))[0]
+    assert travel < 0.3e-3 and small > 0                 # 10 kN: the gap stays open, the sleeper hangs
+    assert big > 0.3e-3                                   # 200 kN: the sleeper has closed its gap
+    stiff = quasistatic.deflection_m(il, x, np.array([3e5]))[0, 0] - big
+    soft = small / 1e4 * 1e5
+    assert stiff < soft                                   # once closed the ballast carries: stiffer
+
+
+@pytest.mark.parametrize("rho", [0.0, 0.5, 0.9])
+def test_integrated_autocorrelation_of_an_ar1_process(rho):
+    rng = np.random.default_rng(3)
+    e = rng.standard_normal(200_000)
+    r = np.empty_like(e)
+    r[0] = e[0]
+    for i in range(1, len(e)):
+        r[i] = rho * r[i - 1] + e[i]
+    # tau = (1 + rho) / (1 - rho); the sum is cut where rho^k < 0.05, which drops 2 rho^K/(1 - rho)
+    expected = (1 + rho) / (1 - rho)
+    assert integrated_autocorrelation(r) == pytest.approx(expected, rel=0.12)
