@@ -26,7 +26,7 @@ from railedu.diagnose import dynamic, hypotheses as H
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
-from railedu.diagnose.select import ACCEPT_DELTA_BIC, build_scorer
+from railedu.diagnose.select import ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_BY_HYPOTHESIS, build_scorer
 from railedu.vehicle import vehicle_model
 
 MAX_FINDINGS = 3
@@ -108,6 +108,13 @@ def confirm(problem, scorer, hyp, cand, fitter):
     return second if second.obj < first.obj else first
 
 
+def _threshold(key, threshold):
+    """The acceptance threshold of a hypothesis (its own where calibration gave one)."""
+    if threshold != ACCEPT_DELTA_BIC:
+        return threshold
+    return ACCEPT_DELTA_BIC_BY_HYPOTHESIS.get(key, threshold)
+
+
 def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA_BIC,
              max_findings: int = MAX_FINDINGS):
     """Diagnose a recording against a believed scenario; returns a railedu.diagnose.report.Report."""
@@ -137,15 +144,15 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                 if c is not None:
                     cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
             tried = cands
-            cands.sort(key=lambda t: -t[2])
+            cands.sort(key=lambda t: -(t[2] - _threshold(t[0].key, threshold)))
             for hyp, c, dbic in cands[:2]:
-                if dbic <= threshold:
+                if dbic <= _threshold(hyp.key, threshold):
                     break
                 c = confirm(problem, scorer, hyp, c, fitter)
                 dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
                 log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
                             "delta_bic_surrogate": round(float(dbic), 1), "delta_bic": round(float(dbic_full), 1)})
-                if dbic_full > threshold:
+                if dbic_full > _threshold(hyp.key, threshold):
                     found = (hyp, c, dbic_full, state)
                     for h2, c2, d2 in cands:
                         pair = frozenset({hyp.key, h2.key})
@@ -188,3 +195,35 @@ def round_one_statistics(recording, scenario, n_confirm: int = 3) -> dict:
         else:
             out[hyp.key + " (surrogate)"] = float(d)
     return out
+
+
+def try_hypothesis(problem, state, effect: str, **params):
+    """The surrogate prediction (n_c, n_w) and the relative RMS residual (vs the believed model)
+    of one hand-picked hypothesis: for students trying ideas before the search.
+
+    effect: "none", "unsupported_sleeper" (sleeper, gap_mm or None), "soft_spot"
+    (from_sleeper, to_sleeper, stiffness_factor), "pad_stiffness" (factor),
+    "vehicle_load" (load_factor).
+    """
+    from railedu.track import Defect
+    m = state.model
+    if effect == "unsupported_sleeper":
+        m = H.with_defect(m, Defect("unsupported_sleeper", sleeper=int(params["sleeper"]), gap_mm=params.get("gap_mm")))
+    elif effect == "soft_spot":
+        m = H.with_defect(m, Defect("soft_spot", from_sleeper=int(params["from_sleeper"]),
+                                    to_sleeper=int(params["to_sleeper"]),
+                                    stiffness_factor=float(params["stiffness_factor"])))
+    elif effect == "pad_stiffness":
+        m = H.with_defect(m, Defect("pad_stiffness", sleeper=None, factor=float(params["factor"])))
+    elif effect == "vehicle_load":
+        m = replace(m, scenario=replace(m.scenario, vehicle=H.scaled_vehicle(m.scenario.vehicle,
+                                                                             float(params["load_factor"]))))
+    elif effect != "none":
+        from railedu.errors import InputError
+        raise InputError("effect", effect, "allowed: none, unsupported_sleeper, soft_spot, pad_stiffness, vehicle_load")
+    pred = state.full + predict_qs(problem, m) - state.qs
+    ratios = []
+    for c in range(problem.n_channels):
+        u = problem.usable[c]
+        ratios.append(np.sum((problem.y[c] - pred[c])[u] ** 2) / np.sum((problem.y[c] - state.full[c])[u] ** 2))
+    return pred, float(np.sqrt(np.mean(ratios)))

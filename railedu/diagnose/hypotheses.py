@@ -132,6 +132,7 @@ def fit_speed_change(fitter, structure=None):
 
 
 LAYOUT_MIN_DEVIATION_M = 0.1
+LAYOUT_MIN_CHANGE = 0.05      # vehicle drawings are exact: a fitted change below 5 % is model error
 PATTERN_MIN_DEVIATION = 0.02
 
 
@@ -194,6 +195,8 @@ def fit_vehicle_layout(fitter, structure=None):
         if best is None or obj < best[0]:
             best = (obj, model, pred, sol.x)
     obj, model, pred, x = best
+    if max(abs(x[0] / veh.axle_spacing_m - 1), abs(x[1] / veh.bogie_centres_m - 1)) < LAYOUT_MIN_CHANGE:
+        return None     # the believed vehicle, up to the model's own error: not a different vehicle
     params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
                         f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",
               "axle_spacing_m": round(float(x[0]), 3), "bogie_centres_m": round(float(x[1]), 3)}

@@ -40,10 +40,13 @@ from railedu.diagnose.align import lowpass
 
 #: Prior standard deviations of the discrepancy terms (log factors are natural logs).
 PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0.03, "offset": 1e3, "drift": 1e3,
-         "global_support": 0.15, "global_pad": 0.15}
+         "global_support": 0.15, "global_pad": 0.15, "global_load": 0.15}
 FLOOR_REL = 0.01
 #: Calibrated on healthy simulated tracks (see the module docstring and docs/diagnosis.md).
-ACCEPT_DELTA_BIC = 40.0
+ACCEPT_DELTA_BIC = 45.0
+#: Hypotheses whose null distribution reaches higher (they can fit model-form error of
+#: another simulator, e.g. lines of its mesh or beam theory) get their own threshold.
+ACCEPT_DELTA_BIC_BY_HYPOTHESIS = {"rail_corrugation": 400.0}
 SCATTER_REACH_M = 3.0
 
 
@@ -162,6 +165,10 @@ def _columns(problem, base_model, predict_qs):
         cols.append(np.array([lowpass(yc, f, fs) for yc, f in zip(y, problem.cutoff_hz)]))
         labels.append(f"log-load, axle {j + 1}")
         sig.append(PRIOR["load"])
+    # the deflection level of the believed model as a whole (its beam theory, its load): one column
+    cols.append(sum(cols[-vm.n_wheels:]))
+    labels.append("log-load, all axles (model deflection level)")
+    sig.append(PRIOR["global_load"])
     return cols, labels, sig
 
 

@@ -1,0 +1,76 @@
+"""End to end: concealed effects are found, located and fitted; a healthy track gives no finding.
+
+The recordings come from railedu.diagnose.synth (a higher-fidelity model than the one fitted,
+with scatter, noise, filters and an unknown clock); the answer keys are the generator's draws,
+compared here only.  Tolerances are those of the benchmark targets (docs/diagnosis.md).
+"""
+import json
+
+import numpy as np
+import pytest
+
+from railedu.diagnose import diagnose
+from railedu.diagnose.synth import generate
+
+
+@pytest.fixture(scope="module")
+def unsupported():
+    case = generate(21, ("unsupported_sleeper",))
+    return case, diagnose(case.recording, case.scenario)
+
+
+def test_unsupported_sleeper_is_found_within_one_sleeper(unsupported):
+    case, rep = unsupported
+    truth = case.truth["effects"][0]["parameters"]
+    assert rep.effects == ["unsupported_sleeper"]
+    f = rep.findings[0]
+    assert abs(f.parameters["sleeper"] - truth["sleeper"]) <= 1          # target: +-1 sleeper
+    assert f.intervals["sleeper"][0] <= f.parameters["sleeper"] <= f.intervals["sleeper"][1]
+    assert rep.relative_final_rms < 0.5       # the believed model misses a void: the fit must improve clearly
+
+
+def test_report_json_has_the_contract_fields(unsupported, tmp_path):
+    _, rep = unsupported
+    rep.write_json(tmp_path / "r.json")
+    js = json.loads((tmp_path / "r.json").read_text())
+    assert js["format"] == "railedu-diagnosis/1"
+    assert set(js["baseline_rms"]) == set(js["final_rms"]) == set(rep.channels)
+    f = js["findings"][0]
+    for key in ("effect", "parameters", "where", "rms_reduction", "evidence", "explanation"):
+        assert key in f
+    assert "sleeper" in f["parameters"] and "gap_mm" in f["parameters"]
+    assert all(js["final_rms"][c] < js["baseline_rms"][c] for c in rep.channels)
+    assert "RMS residual" in rep.summary() and "sleeper" in rep.summary()
+
+
+def test_healthy_track_with_scatter_gives_no_finding():
+    case = generate(512, ())
+    rep = diagnose(case.recording, case.scenario)
+    assert rep.findings == ()
+    assert "No finding" in rep.summary()
+
+
+def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
+    case = generate(37, ("sensor_clipping",))
+    rep = diagnose(case.recording, case.scenario)
+    truth = case.truth["effects"][0]["parameters"]
+    assert rep.effects == ["sensor_clipping"]
+    f = rep.findings[0]
+    assert f.parameters["channel"] == truth["channel"]
+    assert f.parameters["limit"] == pytest.approx(truth["limit"], rel=1e-4)   # the limit is in the data itself
+
+
+def test_widget_moves_the_model_line(unsupported):
+    from railedu.diagnose.engine import baseline
+    from railedu.diagnose.problem import build_problem
+    from railedu.widgets.diagnose import hypothesis_explorer, model_line_data
+    case, _ = unsupported
+    problem = build_problem(case.recording, case.scenario)
+    _, state = baseline(problem)
+    _, parts = hypothesis_explorer(problem, state)
+    before = model_line_data(parts).copy()
+    label = parts.result_label.value
+    parts.effect.value = "unsupported_sleeper"
+    parts.sleeper.value = case.truth["effects"][0]["parameters"]["sleeper"]
+    assert not np.allclose(before, model_line_data(parts))
+    assert parts.result_label.value != label
