@@ -120,8 +120,11 @@ def cmd_validate(args) -> int:
 
 
 def cmd_diagnose(args) -> int:
-    from railedu import diagnose
-    return diagnose.run_cli(args.recording, args.scenario, json_path=args.json, plot_path=args.plot)
+    from railedu.diagnose import run
+    report = run(args.recording, args.scenario, json_path=args.json, plot_path=args.plot,
+                 progress=not args.quiet)
+    print(report.summary())
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -140,6 +143,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--scenario", required=True)
     s.add_argument("--json", default=None)
     s.add_argument("--plot", default=None)
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
     s.set_defaults(func=cmd_diagnose)
     sub.add_parser("presets", help="list every preset with its source").set_defaults(func=cmd_presets)
     sub.add_parser("lab", help="open JupyterLab on the course notebooks").set_defaults(func=cmd_lab)
