@@ -104,16 +104,29 @@ def min_load_factor(vehicle) -> float:
 
 def fit_speed_change(fitter, structure=None):
     p, st = fitter.problem, fitter.state
-    A, B, C = st.model.kin
-    c0 = p.kin.C if structure is None else C
+    # start from the model-free fit of the passage times (exact kinematics, no track model)
+    start = (p.kin.A, p.kin.B, p.kin.C) if structure is None else st.model.kin
+    t_mid = float(np.mean(p.t_s))
+
+    def kin_of(x):
+        # x = (position, speed, half acceleration) at the window's middle time: well scaled
+        return (x[0] - x[1] * t_mid + x[2] * t_mid**2, x[1] - 2 * x[2] * t_mid, x[2])
 
     def res(x):
-        return weighted_residuals(fitter, fitter.surrogate(replace(st.model, kin=(x[0], x[1], x[2]))))
-    sol = least_squares(res, [A, B, c0], x_scale=[0.01, 0.01 * abs(B), 0.05], diff_step=[1e-7, 1e-6, 1e-3],
+        return weighted_residuals(fitter, fitter.surrogate(replace(st.model, kin=kin_of(x))))
+    A, B, C = start
+    x0 = [A + B * t_mid + C * t_mid**2, B + 2 * C * t_mid, C]
+    sol = least_squares(res, x0, x_scale=[0.01, 0.01 * abs(x0[1]), 0.05], diff_step=[1e-6, 1e-6, 1e-3],
                         bounds=([-np.inf, -np.inf, -1.5], [np.inf, np.inf, 1.5]), max_nfev=40)
-    kin = tuple(float(v) for v in sol.x)
-    model = replace(st.model, kin=kin)
-    pred = fitter.surrogate(model)
+    best = None
+    for x in (x0, sol.x):
+        m = replace(st.model, kin=kin_of(x))
+        pr_ = fitter.surrogate(m)
+        o = fitter.objective(pr_)
+        if best is None or o < best[0]:
+            best = (o, m, pr_)
+    _, model, pred = best
+    kin = model.kin
     acc = 2 * kin[2] * p.sign
     t_first = p.passages.times_s[0][0] if len(p.passages.times_s[0]) else p.t_s[0]
     t_last = max((tt[-1] for tt in p.passages.times_s if len(tt)), default=p.t_s[-1])
