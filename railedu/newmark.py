@@ -20,13 +20,18 @@ precomputed columns of S^-1 (the track's dynamic influence decays within a windo
 DOFs because the mass term dominates S at small dt), so a step costs one banded solve,
 one sparse product and O(W) work per wheel: no dense N x N work anywhere.
 
+Where the time goes (002's track, 358 track DOFs, a few microseconds a step): the two
+substitution sweeps of the banded solve and the sparse product K u + C v; the wheels'
+Newton iterations and window updates are a quarter of it.  ``railedu bench`` measures it;
+railedu.benchmark_baseline is the same step written with dense matrices, as a check.
+
 Status codes returned: 0 ok, 1 non-finite value, 2 contact iteration did not converge.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from railedu.banded import band_solve, csr_two_matvec
+from railedu.banded import band_back_substitution, band_forward_substitution, csr_two_matvec, factor_layouts
 from railedu.jit import njit
 
 
@@ -110,7 +115,6 @@ def run_newmark(dt, beta, gamma, tol, max_iter,
     n_nl = n_c + n_g
     up_t = np.empty(n_t)
     vp_t = np.empty(n_t)
-    rhs = np.empty(n_t)
     a_lin = np.empty(n_t)
     up_v = np.empty(n_v)
     vp_v = np.empty(n_v)
@@ -128,6 +132,8 @@ def run_newmark(dt, beta, gamma, tol, max_iter,
     dq = np.zeros(n_nl)
     f = np.zeros(n_nl)
     df = np.zeros(n_nl)
+    # the Cholesky factor in the layouts the two sweeps read (O(n b), once per call)
+    U_col, U_row, inv_diag = factor_layouts(ub, bw)
     first = True
     for n in range(n_steps + 1):
         # ---- where each wheel loads the track (element under it, or an end node)
@@ -146,15 +152,16 @@ def run_newmark(dt, beta, gamma, tol, max_iter,
             for i in range(n_v):
                 up_v[i] = u_v[i] + dt * v_v[i] + (0.5 - beta) * dt * dt * a_v[i]
                 vp_v[i] = v_v[i] + (1.0 - gamma) * dt * a_v[i]
-            # ---- linear accelerations (no nonlinear force)
-            csr_two_matvec(indptr, indices, kdata, cdata, up_t, vp_t, rhs)
+            # ---- linear accelerations (no nonlinear force): S a_lin = F - K u_pred - C v_pred
+            csr_two_matvec(indptr, indices, kdata, cdata, up_t, vp_t, a_lin)
             for i in range(n_t):
-                rhs[i] = -rhs[i]
+                a_lin[i] = -a_lin[i]
             if prescribed:
                 for j in range(n_w):
                     for a in range(4):
-                        rhs[dofs[j, a]] += N[j, a] * presc_load[j]
-            band_solve(ub, bw, rhs, a_lin)
+                        a_lin[dofs[j, a]] += N[j, a] * presc_load[j]
+            band_forward_substitution(U_col, bw, inv_diag, a_lin)
+            band_back_substitution(U_row, bw, inv_diag, a_lin)
             for i in range(n_v):
                 s = grav[i] + pitch[i] * ax[n]
                 for k in range(n_v):
