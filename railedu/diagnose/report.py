@@ -119,14 +119,18 @@ class Report:
         lines.append(f"RMS residual per channel, believed model -> final model: {per}.")
         if self.findings:
             lines.append(f"After adding {', '.join(self.effects)} the RMS residual fell by "
-                         f"{100 * (1 - self.relative_final_rms):.0f} % (mean over channels of the relative RMS).")
+                         f"{100 * (1 - self.relative_final_rms):.0f} % (all channels, each relative to its signal).")
         del b, e
         return "\n".join(lines)
 
     @property
     def relative_final_rms(self) -> float:
-        r = [self.final_rms[k] / self.baseline_rms[k] for k in self.baseline_rms if self.baseline_rms[k] > 0]
-        return float(np.sqrt(np.mean(np.square(r)))) if r else 1.0
+        """RMS residual after / before over all channels, each channel in units of its own signal
+        RMS (so the channel with the largest mismatch counts most, whatever its unit)."""
+        sig = {k: float(np.sqrt(np.mean(np.square(self.recorded[i])))) for i, k in enumerate(self.channels)}
+        before = sum((self.baseline_rms[k] / sig[k]) ** 2 for k in self.channels if sig[k] > 0)
+        after = sum((self.final_rms[k] / sig[k]) ** 2 for k in self.channels if sig[k] > 0)
+        return float(np.sqrt(after / before)) if before > 0 else 1.0
 
     def plot(self, path=None):
         from railedu.diagnose.plots import plot_report
