@@ -27,6 +27,38 @@ def hermite_shape(x_m, L_m: float) -> np.ndarray:
                      x * (s**2 - s)])
 
 
+def timoshenko_shape(x_m, L_m: float, phi: float) -> np.ndarray:
+    """Displacement shape functions N_1..N_4 of the interdependent-interpolation Timoshenko element.
+
+    With s = x / L and Phi the shear parameter (``shear_parameter``):
+    N1 = (2 s^3 - 3 s^2 - Phi s + 1 + Phi) / (1 + Phi),
+    N2 = L (s^3 - (2 + Phi/2) s^2 + (1 + Phi/2) s) / (1 + Phi),
+    N3 = (-2 s^3 + 3 s^2 + Phi s) / (1 + Phi),
+    N4 = L (s^3 - (1 - Phi/2) s^2 - (Phi/2) s) / (1 + Phi).
+    They interpolate w inside the element consistently with ``timoshenko_stiffness``; for
+    Phi = 0 they are hermite_shape.  Used for the element's Winkler bed matrix (a moving
+    wheel uses the Hermite functions, see railedu.track.TrackModel.load_vector).
+    Derived in railedu.derive.timoshenko (a test compares them).
+    """
+    x = np.asarray(x_m, dtype=float)
+    s = x / L_m
+    p = phi
+    return np.array([2 * s**3 - 3 * s**2 - p * s + 1 + p,
+                     L_m * (s**3 - (2 + p / 2) * s**2 + (1 + p / 2) * s),
+                     -2 * s**3 + 3 * s**2 + p * s,
+                     L_m * (s**3 - (1 - p / 2) * s**2 - (p / 2) * s)]) / (1 + p)
+
+
+def consistent_foundation(modulus_N_per_m2: float, L_m: float, phi: float = 0.0) -> np.ndarray:
+    """k int_0^L N N^T dx with the element's own shape functions (4-point Gauss: exact to degree 7)."""
+    if phi == 0.0:
+        return foundation_stiffness(modulus_N_per_m2, L_m)
+    g, wts = np.polynomial.legendre.leggauss(4)
+    x = 0.5 * L_m * (g + 1)
+    N = timoshenko_shape(x, L_m, phi)
+    return modulus_N_per_m2 * 0.5 * L_m * (N * wts) @ N.T
+
+
 def hermite_shape_dx(x_m, L_m: float) -> np.ndarray:
     """Slopes dN_i/dx [1/m for N1, N3; dimensionless for N2, N4] at x [m]."""
     x = np.asarray(x_m, dtype=float)

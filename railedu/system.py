@@ -163,7 +163,7 @@ def wheel_load_vectors(tm: TrackModel, x_wheel: np.ndarray):
     x = np.asarray(x_wheel, float)
     e = np.clip(np.floor(x / L_el).astype(np.int64), 0, tm.n_elements - 1)
     xl = np.clip(x - e * L_el, 0.0, L_el)
-    N = np.moveaxis(elements.hermite_shape(xl, L_el), 0, -1)
+    N = np.moveaxis(elements.hermite_shape(xl, L_el), 0, -1)      # see TrackModel.load_vector
     dofs = np.stack([tm.rail_w_dof[e], tm.rail_theta_dof[e], tm.rail_w_dof[e + 1], tm.rail_theta_dof[e + 1]], -1)
     h = np.zeros_like(x)
     for side, mask, node, sign in (("left", x < 0, 0, -1.0), ("right", x > L, -1, 1.0)):

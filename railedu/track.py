@@ -349,6 +349,7 @@ class TrackModel:
     gap_m: np.ndarray
     gap_sleeper: np.ndarray
     end: object = None
+    shear_parameter: float = 0.0      # Phi of the rail elements (0: Euler-Bernoulli)
 
     @property
     def n_dof(self) -> int:
@@ -370,7 +371,14 @@ class TrackModel:
         return e, float(np.clip(x_m - e * L, 0.0, L))
 
     def load_vector(self, x_m: float) -> tuple[np.ndarray, np.ndarray]:
-        """DOFs and consistent nodal loads (the shape functions) of a unit point load at x."""
+        """DOFs and nodal loads of a unit point load at x: the Hermite functions of 002 Eq. (15).
+
+        The same functions interpolate the rail under a wheel, for both beam theories.  For
+        the Timoshenko element they are not its own interpolation (elements.timoshenko_shape),
+        which turns nearly linear between nodes when Phi >> 1 (short elements): a wheel
+        moving on it feels every node as a kink and rings at the element-passing
+        frequency.  Loads at nodes, and everything static at nodes, are exact either way.
+        """
         e, xl = self.locate(x_m)
         return self.element_dofs(e), elements.hermite_shape(xl, self.element_length_m)
 
@@ -454,6 +462,7 @@ def assemble_track(track: Track) -> TrackModel:
     Kc, Mc, Cc = _Coo(), _Coo(), _Coo()
     ke, me = _rail_element(track, L)
     r = track.rail
+    phi = elements.shear_parameter(r.EI_Nm2, r.shear_stiffness_N, L) if track.beam == "timoshenko" else 0.0
     ce = r.damping_alpha_per_s * me + r.damping_beta_s * ke
     for e in range(n_el):
         d = [w[e], th[e], w[e + 1], th[e + 1]]
@@ -463,8 +472,8 @@ def assemble_track(track: Track) -> TrackModel:
             Cc.block(d, ce)
     gaps = dict(top=[], bottom=[], k=[], c=[], m=[], sleeper=[])
     if track.foundation == "winkler":
-        kf = elements.foundation_stiffness(track.winkler_modulus_N_per_m2, L)
-        cf = elements.foundation_stiffness(track.winkler_damping_Ns_per_m2, L)
+        kf = elements.consistent_foundation(track.winkler_modulus_N_per_m2, L, phi)
+        cf = elements.consistent_foundation(track.winkler_damping_Ns_per_m2, L, phi)
         for e in range(n_el):
             d = [w[e], th[e], w[e + 1], th[e + 1]]
             Kc.block(d, kf)
@@ -510,7 +519,7 @@ def assemble_track(track: Track) -> TrackModel:
         gap_bottom_dof=np.array(gaps["bottom"], dtype=np.int64),
         gap_k=np.array(gaps["k"], dtype=float), gap_c=np.array(gaps["c"], dtype=float),
         gap_m=np.array(gaps["m"], dtype=float), gap_sleeper=np.array(gaps["sleeper"], dtype=np.int64),
-        end=end)
+        end=end, shear_parameter=phi)
 
 
 def _support_damping_per_sleeper(track: Track) -> float:
