@@ -43,7 +43,8 @@ BASELINE_STEPS = 100
 class Timing:
     """One benchmarked case: n_dof, n_steps, wall_s (whole simulate call), loop_s (the compiled
     loop alone), us_per_step = loop_s / n_steps * 1e6, peak_mem_mb (tracemalloc peak), setup_s =
-    wall_s - loop_s (assembly, factorisation, windowed inverse, static equilibrium)."""
+    wall_s - loop_s (assembly, factorisation, windowed inverse, static equilibrium), all minima
+    over the repeats; median_us_per_step shows how much the machine disturbed them."""
     n_dof: int
     n_steps: int
     wall_s: float
@@ -51,6 +52,7 @@ class Timing:
     us_per_step: float
     peak_mem_mb: float
     setup_s: float
+    median_us_per_step: float
 
 
 def standard_scenario(n_sleepers: int = 60):
@@ -101,10 +103,11 @@ def time_case(sc, repeats: int = 5) -> Timing:
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     wall, loop = min(walls), min(loops)
-    return Timing(res.n_dof, res.n_steps, wall, loop, loop / res.n_steps * 1e6, peak / 2**20, wall - loop)
+    return Timing(res.n_dof, res.n_steps, wall, loop, loop / res.n_steps * 1e6, peak / 2**20, wall - loop,
+                  float(np.median(loops)) / res.n_steps * 1e6)
 
 
-def scaling(sleepers=SCALING_SLEEPERS, repeats: int = 3) -> list:
+def scaling(sleepers=SCALING_SLEEPERS, repeats: int = 5) -> list:
     """time_case of the standard case on longer tracks; each entry a dict with n_sleepers."""
     return [dict(n_sleepers=n, **asdict(time_case(standard_scenario(n), repeats))) for n in sleepers]
 
@@ -202,11 +205,12 @@ def machine() -> dict:
 def run(quick: bool = False) -> dict:
     """Every figure of the benchmark as one dict (the JSON of ``railedu bench --json``)."""
     load_before = machine()["load_avg_1_5_15"]
-    std = time_case(standard_scenario(), 3 if quick else 7)
-    slider = time_case(slider_scenario(), 3 if quick else 7)
-    scale = scaling(SCALING_SLEEPERS[:2] if quick else SCALING_SLEEPERS, 2 if quick else 3)
+    std = time_case(standard_scenario(), 3 if quick else 15)
+    slider = time_case(slider_scenario(), 3 if quick else 15)
+    scale = scaling(SCALING_SLEEPERS[:2] if quick else SCALING_SLEEPERS, 2 if quick else 5)
     base = baseline(20 if quick else BASELINE_STEPS)
     out = dict(standard={k: getattr(std, k) for k in ("n_dof", "n_steps", "wall_s", "us_per_step", "peak_mem_mb")},
+               standard_median_us_per_step=std.median_us_per_step,
                slider_ms=slider.wall_s * 1e3,
                scaling=[dict(n_sleepers=s["n_sleepers"], us_per_step=s["us_per_step"], n_dof=s["n_dof"],
                              setup_s=s["setup_s"], peak_mem_mb=s["peak_mem_mb"]) for s in scale],
@@ -230,7 +234,8 @@ def format_tables(r: dict) -> str:
              "standard case (zakeri2020 track, 60 sleepers, zakeri2020_wagon, Hertz, 100 km/h, dt = 1e-4 s)",
              f"  DOFs {s['n_dof']}, steps {s['n_steps']}, wall {s['wall_s'] * 1e3:.1f} ms "
              f"(setup {r['standard_setup_s'] * 1e3:.1f} ms), {s['us_per_step']:.2f} us per step "
-             f"(target <= {TARGET_US_PER_STEP:g}), peak memory {s['peak_mem_mb']:.1f} MB",
+             f"(median of the repeats {r['standard_median_us_per_step']:.2f}; target <= {TARGET_US_PER_STEP:g}), "
+             f"peak memory {s['peak_mem_mb']:.1f} MB",
              f"  a passage of 6000 steps: {6000 * s['us_per_step'] * 1e-3:.0f} ms in the loop",
              f"slider case (4 moving loads on the Winkler beam, whole simulate call): {r['slider_ms']:.1f} ms "
              f"(target < {TARGET_SLIDER_MS:g})",
@@ -238,8 +243,9 @@ def format_tables(r: dict) -> str:
              "scaling (the standard case on longer tracks)",
              f"  {'sleepers':>8} {'DOFs':>6} {'us/step':>8} {'us/step/DOF':>12} {'setup ms':>9} {'peak MB':>8}"]
     for e in r["scaling"]:
-        lines.append(f"  {e['n_sleepers']:>8} {e['n_dof']:>6} {e['us_per_step']:>8.2f} "
-                     f"{e['us_per_step'] / e['n_dof'] * 1e3:>10.2f}e-3 {e['setup_s'] * 1e3:>9.1f} {e['peak_mem_mb']:>8.1f}")
+        per_dof = e["us_per_step"] / e["n_dof"] * 1e3
+        lines.append(f"  {e['n_sleepers']:>8} {e['n_dof']:>6} {e['us_per_step']:>8.2f} {per_dof:>10.2f}e-3 "
+                     f"{e['setup_s'] * 1e3:>9.1f} {e['peak_mem_mb']:>8.1f}")
     lines += [f"  time per step ~ DOFs^{r['scaling_exponent_time']:.2f}, peak memory ~ DOFs^"
               f"{r['scaling_exponent_memory']:.2f} (1 = linear)",
               "",
@@ -254,8 +260,8 @@ def format_tables(r: dict) -> str:
                   f"  empty cache: first call {c['cold_cache']['first_call_s']:.2f} s (compiles and writes the cache)",
                   f"  warm cache:  first call {c['warm_cache']['first_call_s']:.2f} s (loads the cache), "
                   f"then {c['warm_cache']['us_per_step']:.1f} us per step in the loop",
-                  f"  NUMBA_DISABLE_JIT=1 (the same functions as Python): {c['no_jit']['us_per_step']:.0f} us per step; "
-                  f"compiled speed-up {c['jit_speedup']:.0f}x"]
+                  f"  NUMBA_DISABLE_JIT=1 (the same functions as Python): {c['no_jit']['us_per_step']:.0f} us "
+                  f"per step; compiled speed-up {c['jit_speedup']:.0f}x"]
     return "\n".join(lines)
 
 

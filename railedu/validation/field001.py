@@ -94,11 +94,12 @@ def power_law(x, y):
 
 def section(reduced: bool = False) -> Section:
     moduli = (35.0, 70.0, 140.0) if reduced else (25.0, 35.0, 50.0, 70.0, 100.0, 140.0)
-    rows, sweep_rows, fits = [], [], {}
+    rows, sweep_rows, fits, preset_sd = [], [], {}, {}
     for name in ("concrete", "wooden"):
         tr = presets.field001_track(name)
         tm = equivalent_winkler_modulus_N_per_m2(tr) / 1e6
         sd, rd = max_deflections_mm(tr)
+        preset_sd[name] = sd
         rows.append(compare(f"001 max sleeper deflection, {name} sleepers, locomotive", PAPER_MM[name], sd, 0.10,
                             f"001 says 'about'; track modulus {tm:.0f} MPa chosen by railedu (001 gives none)", "mm"))
         if name == "concrete" or not reduced:
@@ -151,8 +152,10 @@ def section(reduced: bool = False) -> Section:
     rows.append(compare("001 wooden regression read as TM^-0.94: exponent", -WOODEN_EXPONENT_PRINTED, p_w, 0.10,
                         "different (unknown) track data; dimensionless"))
     rows.append(compare("001 wooden regression read as 44.47 TM^-0.94, at the preset modulus",
-                        WOODEN_COEFF * tm_w ** -WOODEN_EXPONENT_PRINTED, c_w * tm_w ** p_w, 0.10,
-                        f"both at {tm_w:.0f} MPa, where both tracks give about 1.2 mm", "mm"))
+                        WOODEN_COEFF * tm_w ** -WOODEN_EXPONENT_PRINTED, preset_sd["wooden"], 0.10,
+                        f"railedu's wooden track ({tm_w:.0f} MPa) against the regression at that modulus", "mm"))
+    sd_20, sd_150 = (WOODEN_COEFF * tm ** WOODEN_EXPONENT_PRINTED / 1e3 for tm in (20.0, 150.0))
+    tm_12 = (WOODEN_COEFF / 1.2) ** (1 / WOODEN_EXPONENT_PRINTED)
     intro = f"""
 Maximum deflection of the 30th sleeper of a 60-sleeper track as 001's 100 t six-axle locomotive
 (bogies of three axles 1.7 m apart, bogie centres 10.8 m; 81.8 kN per wheel on the modelled rail)
@@ -163,9 +166,9 @@ with a static Winkler estimate and left unchanged because the full dynamic model
 
 **Can the paper's positive exponent be right? No.** For a linear elastic track a stiffer support
 under the same load can only deflect less (Winkler: w ~ k^-3/4; with the pad in series the sleeper's
-share falls faster still), and 44.47 TM^+0.94 gives {WOODEN_COEFF * 20 ** WOODEN_EXPONENT_PRINTED / 1e3:.1f} to
-{WOODEN_COEFF * 150 ** WOODEN_EXPONENT_PRINTED / 1e3:.1f} m between 20 and 150 MPa, three orders of magnitude above the paper's own 1.2 mm.  Read as TM^-0.94 it gives 1.2 mm at
-{(WOODEN_COEFF / 1.2) ** (1 / WOODEN_EXPONENT_PRINTED):.0f} MPa, close to railedu's wooden track.
+share falls faster still), and 44.47 TM^+0.94 gives {sd_20:.1f} to {sd_150:.1f} m between 20 and 150 MPa,
+three orders of magnitude above the paper's own 1.2 mm.  Read as TM^-0.94 it gives 1.2 mm at
+{tm_12:.0f} MPa, close to railedu's wooden track.
 railedu's sweep follows a power law for both sleepers (concrete SD = {c_c:.3g} TM^{p_c:.3f},
 wooden SD = {c_w:.3g} TM^{p_w:.3f}).  Under one wheel the rail deflection scales as Winkler's k^-3/4;
 under the locomotive the neighbouring wheels of a bogie add more on a soft track (a longer basin),

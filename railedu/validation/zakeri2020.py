@@ -13,7 +13,7 @@ supported (a gap that closes, "bilinear" support).  Three models are set side by
   one rail, the sleeper supported by K_b alone (K_f adds no flexibility), and an
   "unsupported" sleeper that keeps a residual part r of K_b.  r and the gap g of the
   partially supported sleeper are fitted to one table entry each (20 t, Tables 2 and 3);
-  every other entry is a prediction.
+  every other entry is a prediction.  The consistent model uses the same gap g.
 
 Why that reading: the fully supported column of Tables 4-5 alone fixes the support below
 the pad and the wheel load (``fit_support_below_pad``, quasi-static influence lines):
@@ -235,7 +235,8 @@ def section(reduced: bool = False) -> Section:
                           "unsupported / fully", "far more than 1.13 (> 1.3)", hang, hang > 1.3,
                           "the consistent model: the sleeper hangs on its pad, no support at all"))
     w20 = wagon(DEFAULT_AXLE_T, 1.0)
-    as_printed = replace(reading_track(), pad=Layer(DEFAULT_PAD_N_per_m, presets.ZAKERI_PAD_DAMPING_AS_PRINTED_Ns_per_m))
+    as_printed = replace(reading_track(),
+                         pad=Layer(DEFAULT_PAD_N_per_m, presets.ZAKERI_PAD_DAMPING_AS_PRINTED_Ns_per_m))
     full = vals[("reading", "2-3", DEFAULT_AXLE_T, "fully")]
     cp_row = compare("002 C_p as printed (2.48 N s/m) vs read (2.48e4 N s/m): fully supported, reading",
                      full, max_deflection_mm(as_printed, w20), 0.001,
@@ -274,9 +275,9 @@ mark of a gap that has closed).  So the tables are reproduced by: (1) axle load 
 whole axle load on the one modelled rail (per-axle, not per-rail), (3) the sleeper on K_b alone,
 (4) an "unsupported" sleeper that keeps r = {r:.3f} of K_b (fitted to the 20 t ratio 1.133) and
 (5) a partially supported sleeper with a gap g = {g:.3f} mm (fitted to Table 3 at 20 t; 002 gives
-no gap).  **The typos** do not matter for these tables: C_p printed 2.48 N s/m or read 2.48e4 N s/m
-changes the peak by {100 * abs(cp_effect):.1g} % (a quasi-static passage; row below), and the
-linearised Hertz stiffness printed as K_H = 108.7e3 N/m (it is 1.5 C_H^(2/3) P^(1/3) = {k_H:.3g} N/m
+no gap; the consistent model uses the same gap).  **The typos** do not matter for these tables:
+C_p printed 2.48 N s/m or read 2.48e4 N s/m changes the peak by {100 * abs(cp_effect):.1g} % (a
+quasi-static passage; row below), and the linearised Hertz stiffness printed as K_H = 108.7e3 N/m (it is 1.5 C_H^(2/3) P^(1/3) = {k_H:.3g} N/m
 for C_H = 1e11 N/m^1.5 and half a 20 t axle) is not used: railedu uses the nonlinear law with C_H.
 **The presets use the consistent model** (tonnes, half the wagon per rail, the whole chain of
 Table 1, a sleeper whose ballast is removed hanging on its pad, C_p read as 2.48e4 N s/m) because
@@ -315,10 +316,10 @@ def _decomposition(vals, r) -> str:
     rows = []
     for label, share, track_of, res in steps:
         veh = wagon(DEFAULT_AXLE_T, share)
-        if (label.startswith("consistent")):
-            f, u = vals[("consistent", "2-3", DEFAULT_AXLE_T, "fully")], vals[("consistent", "2-3", DEFAULT_AXLE_T, "unsupported")]
-        elif res:
-            f, u = vals[("reading", "2-3", DEFAULT_AXLE_T, "fully")], vals[("reading", "2-3", DEFAULT_AXLE_T, "unsupported")]
+        model = "consistent" if label.startswith("consistent") else "reading" if res else None
+        if model:
+            f = vals[(model, "2-3", DEFAULT_AXLE_T, "fully")]
+            u = vals[(model, "2-3", DEFAULT_AXLE_T, "unsupported")]
         else:
             f = max_deflection_mm(track_of(), veh)
             u = max_deflection_mm(with_state(track_of(), "unsupported"), veh)
