@@ -94,3 +94,53 @@ def test_integrated_autocorrelation_of_an_ar1_process(rho):
     # tau = (1 + rho) / (1 - rho); the sum is cut where rho^k < 0.05, which drops 2 rho^K/(1 - rho)
     expected = (1 + rho) / (1 - rho)
     assert integrated_autocorrelation(r) == pytest.approx(expected, rel=0.12)
+
+
+def _cv_setup(seed=4, n_w=800, n_c=2):
+    """A toy problem: offset columns only as discrepancy terms, white noise of 0.01, 4 time folds."""
+    from types import SimpleNamespace
+    from railedu.diagnose.select import Scorer
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.0, 1.0, n_w)
+    bumps = sum(np.exp(-((t - c) / 0.03) ** 2) for c in (0.125, 0.375, 0.625, 0.875))
+    bumps = np.tile(bumps, (n_c, 1))
+    y = bumps + 0.01 * rng.standard_normal((n_c, n_w))
+    usable = np.ones((n_c, n_w), bool)
+    J = tuple(np.ones((n_w, 1)) for _ in range(n_c))
+    scorer = Scorer(J, tuple(j.T @ j for j in J), ("offset",), np.array([1e-6]), np.full(n_c, float(n_w)),
+                    np.full(n_c, float(n_w)), np.full(n_c, 1e-3), usable)
+    problem = SimpleNamespace(y=y, n_channels=n_c)
+    folds = [np.tile((t >= a) & (t < a + 0.25), (n_c, 1)) for a in (0.0, 0.25, 0.5, 0.75)]
+    return rng, bumps, y, scorer, problem, folds
+
+
+def test_cross_validation_rewards_an_effect_that_predicts_and_not_one_fitted_to_noise():
+    from railedu.diagnose.crossval import held_out_score
+    rng, bumps, y, scorer, problem, folds = _cv_setup()
+    base = np.zeros_like(y)
+    sig = np.full(2, 0.5)
+    s_base = held_out_score(scorer, problem, base, folds, sig)
+    # the true effect: every held-out fold's residual drops from the bump (~0.3 RMS) to the noise (0.01)
+    s_true = held_out_score(scorer, problem, base, folds, sig, change=bumps)
+    assert s_base - s_true > 1000          # ~ n ln(0.3^2 / 0.01^2) = 800 * 2 * 6.8: far above any margin
+    # an "effect" fitted to the residual noise itself (a random pattern, least-squares amplitude on all
+    # data): in-sample it pays a little; on held-out folds its refitted amplitude predicts nothing
+    z = rng.standard_normal(y.shape)
+    resid = y - bumps
+    alpha = np.sum(z * resid) / np.sum(z * z)
+    s_ref = held_out_score(scorer, problem, bumps, folds, sig)
+    s_noise = held_out_score(scorer, problem, bumps, folds, sig, change=alpha * z)
+    assert s_ref - s_noise < 0             # expected loss ~ one refitted parameter per fold (seeded draw)
+
+
+def test_leave_one_channel_out_uses_the_reference_level_for_the_held_out_channel():
+    from railedu.diagnose.crossval import channel_folds, held_out_score
+    _, bumps, y, scorer, problem, _ = _cv_setup()
+    problem.y = y
+    folds = channel_folds(type("P", (), {"y": y, "quantities": ("rail_deflection_mm",) * 2})())
+    assert len(folds) == 2 and all(f.sum() == y.shape[1] for f in folds)
+    # the held-out channel has no training samples: with sigma_ref = 0.01 (its true noise) the score of
+    # the true model is close to n (1 per sample) + n ln(sigma^2)
+    s = held_out_score(scorer, problem, bumps, folds, np.full(2, 0.01))
+    n = y.size
+    assert s == pytest.approx(n + n * np.log(1e-4), rel=0.01)   # chi^2 / n = 1 +- 0.05 for n = 1600

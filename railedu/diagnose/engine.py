@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from railedu.diagnose import dynamic, hypotheses as H
+from railedu.diagnose import crossval, dynamic, hypotheses as H
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
@@ -31,6 +31,16 @@ from railedu.vehicle import vehicle_model
 
 MAX_FINDINGS = 3
 AMBIGUITY_MARGIN = 10.0
+#: An effect must also lower the held-out score of the splits in CV_SPLITS (railedu.diagnose.crossval);
+#: the other splits are computed and logged.
+CROSS_VALIDATE = True
+CV_SPLITS = ("passages",)
+CV_MIN_GAIN = 0.0
+CV_FROM_ROUND = 2
+#: Confusable on the surrogate; when one pays, both are simulated and the solver decides.
+SUPPORT_PAIR = ("unsupported_sleeper", "soft_spot")
+#: At most this many candidates per group are simulated with the solver in one round.
+MAX_JUDGED = 4
 
 CATALOGUE = (
     H.Hypothesis("speed_change", "speed_change", 0, "the train was accelerating or braking", H.fit_speed_change),
@@ -108,6 +118,25 @@ def confirm(problem, scorer, hyp, cand, fitter):
     return second if second.obj < first.obj else first
 
 
+def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round_, log):
+    """Simulate a candidate with the solver and judge it twice: its Delta BIC on all data must
+    exceed the threshold, and from round CV_FROM_ROUND on it must predict held-out passages
+    (cross-validation, railedu.diagnose.crossval).  Returns (hyp, candidate, Delta BIC) or None."""
+    c = confirm(problem, scorer, hyp, cand, fitter)
+    dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
+    gains = crossval.cv_gains(scorer, problem, state.full, c.prediction, c.model)
+    cv_ok = all(gains[k] is None or gains[k] > CV_MIN_GAIN for k in CV_SPLITS)
+    # the first effect is judged by its Delta BIC (calibrated on healthy tracks); every further one must
+    # also predict held-out passages, so that it cannot merely absorb what an accepted effect left over
+    need_cv = CROSS_VALIDATE and round_ >= CV_FROM_ROUND - 1
+    passed = dbic_full > _threshold(hyp.key, threshold) and (cv_ok or not need_cv)
+    log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
+                "delta_bic_surrogate": round(float(dbic_sur), 1), "delta_bic": round(float(dbic_full), 1),
+                "cv_gain": {k: None if g is None else round(float(g), 1) for k, g in gains.items()},
+                "accepted": bool(passed)})
+    return (hyp, c, dbic_full) if passed else None
+
+
 def _threshold(key, threshold):
     """The acceptance threshold of a hypothesis (its own where calibration gave one)."""
     if threshold != ACCEPT_DELTA_BIC:
@@ -145,23 +174,30 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                     cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
             tried = cands
             cands.sort(key=lambda t: -(t[2] - _threshold(t[0].key, threshold)))
-            for hyp, c, dbic in cands[:2]:
+            for hyp, c, dbic in cands[:MAX_JUDGED]:
                 if dbic <= _threshold(hyp.key, threshold):
                     break
-                c = confirm(problem, scorer, hyp, c, fitter)
-                dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
-                log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
-                            "delta_bic_surrogate": round(float(dbic), 1), "delta_bic": round(float(dbic_full), 1)})
-                if dbic_full > _threshold(hyp.key, threshold):
-                    found = (hyp, c, dbic_full, state)
+                judged = _judge(problem, scorer, state, hyp, c, dbic, fitter, threshold, round_, log)
+                if judged is None:
+                    continue
+                if hyp.key in SUPPORT_PAIR:
+                    # an unsupported sleeper and a soft spot look alike on the surrogate: judge the
+                    # other one with the solver too and keep the one the solver's evidence prefers
                     for h2, c2, d2 in cands:
-                        pair = frozenset({hyp.key, h2.key})
-                        if h2.key != hyp.key and pair in CONFUSABLE and d2 > dbic - AMBIGUITY_MARGIN:
-                            ambiguities.append({"finding": hyp.key, "alternative": h2.key,
-                                                "alternative_parameters": c2.parameters,
-                                                "delta_bic_gap": round(float(dbic - d2), 1),
-                                                "sensor_that_would_settle_it": CONFUSABLE[pair]})
-                    break
+                        if h2.key in SUPPORT_PAIR and h2.key != hyp.key and d2 > _threshold(h2.key, threshold):
+                            other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log)
+                            if other is not None and other[2] > judged[2]:
+                                judged, dbic = other, d2
+                hyp, c, dbic_full = judged
+                found = (hyp, c, dbic_full, state)
+                for h2, c2, d2 in cands:
+                    pair = frozenset({hyp.key, h2.key})
+                    if h2.key != hyp.key and pair in CONFUSABLE and d2 > dbic - AMBIGUITY_MARGIN:
+                        ambiguities.append({"finding": hyp.key, "alternative": h2.key,
+                                            "alternative_parameters": c2.parameters,
+                                            "delta_bic_gap": round(float(dbic - d2), 1),
+                                            "sensor_that_would_settle_it": CONFUSABLE[pair]})
+                break
             if found:
                 break
         n_full += fitter.n_full

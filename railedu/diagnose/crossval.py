@@ -1,0 +1,130 @@
+"""Cross-validation: does an effect also explain data it was not fitted to?
+
+The information criterion of railedu.diagnose.select judges an effect on all the data at
+once.  Cross-validation asks a second question: with the data split into folds, and every
+free term of the model fitted on all folds but one, does the effect lower the misfit of
+the fold that was held out?  An effect that only absorbs the model-form error of a few
+samples (a line of the other simulator's mesh, the shear cusp of a Timoshenko rail under
+one axle) fails that test even when its Delta BIC is large.
+
+Folds are *passages* (the samples nearest to each axle as it passes the sensors) and,
+with two or more deflection channels, *channels* (leave one deflection channel out).  For one fold the held-out
+score is
+
+    S = sum_c [ nu_c |r_c,h - J_c,h delta_t|^2 / sigma_c,t^2 + nu_c n_c,h ln sigma_c,t^2 ]
+
+with delta_t (the discrepancy terms of the Scorer) and sigma_c,t (misfit levels) fitted on
+the training folds only; r = y - f is the residual of the model judged.  The candidate is
+the base model plus its change d = f_cand - f_base times an amplitude alpha that is
+*refitted on the training folds* (one more column of J, alpha ~ N(0, ``AMPLITUDE_PRIOR_SD``^2)),
+so nothing the held-out fold says about the effect reaches its own prediction.  The
+effect's discrete structure (which sleeper, which wavelength) is that of the full fit.
+
+An effect that lives in one fold only (a wheel flat striking under one axle, a change seen
+by one channel) cannot be tested by that split: the training folds know nothing of it.
+Such a split is reported as not testable (None) when one fold carries more than
+``ONE_FOLD_SHARE`` of the change's weighted energy.
+
+    CV gain = sum over folds of S(base) - S(candidate)     (positive: the effect predicts)
+
+A misfit level never falls below the channel's floor (as in the Scorer).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from railedu.vehicle import vehicle_model
+
+AMPLITUDE_PRIOR_SD = 2.0
+ONE_FOLD_SHARE = 0.9
+ITERATIONS = 6
+
+
+def passage_folds(problem, model) -> list:
+    """One fold per axle: (n_c, n_w) masks of the samples at which that axle is the nearest
+    to the channel's sensor.  Fewer than two axles give no passage folds ([])."""
+    from railedu.diagnose.problem import wheel_positions
+    vm = vehicle_model(model.scenario.vehicle)
+    if vm.n_wheels < 2:
+        return []
+    xw = wheel_positions(problem, model.kin, vm.axle_offsets_m)         # (n_w, n_wheels)
+    nearest = np.array([np.argmin(np.abs(xw - x), axis=1) for x in problem.x_m])   # (n_c, n_w)
+    return [nearest == j for j in range(vm.n_wheels)]
+
+
+def channel_folds(problem) -> list:
+    """Leave one deflection channel out: fold c holds every sample of deflection channel c
+    ([] with fewer than two).  Acceleration channels always stay in training: predicted from
+    deflections alone their misfit is the other beam theory's (see docs/diagnosis.md), not
+    the effect's."""
+    n_c, n_w = problem.y.shape
+    defl = [c for c, q in enumerate(problem.quantities) if q.endswith("deflection_mm")]
+    if len(defl) < 2:
+        return []
+    out = []
+    for c in defl:
+        m = np.zeros((n_c, n_w), bool)
+        m[c] = True
+        out.append(m)
+    return out
+
+
+def held_out_score(scorer, problem, prediction, folds, sigma_ref, change=None) -> float:
+    """Sum over folds of the held-out score S (see the module docstring).
+
+    prediction (n_c, n_w): the model judged (the base); sigma_ref (n_c,): the misfit level of a channel
+    that is held out as a whole (no training samples of its own: the base model's level on
+    all data, the same for base and candidate); change (n_c, n_w) or None: f_cand - f_base,
+    whose amplitude is fitted on the training folds of each split.
+    """
+    n_c = problem.n_channels
+    u = scorer.usable
+    r = [(problem.y[c] - prediction[c])[u[c]] for c in range(n_c)]
+    J = list(scorer.J)
+    lam = scorer.prior_precision
+    if change is not None:
+        J = [np.column_stack([Jc, change[c][u[c]]]) for c, Jc in enumerate(J)]
+        lam = np.append(lam, 1.0 / AMPLITUDE_PRIOR_SD**2)
+    nu = scorer.n_eff / scorer.n_use
+    total = 0.0
+    for fold in folds:
+        held = [fold[c][u[c]] for c in range(n_c)]
+        train = [~h for h in held]
+        n_tr = np.array([t.sum() for t in train], float)
+        G = [J[c][train[c]].T @ J[c][train[c]] for c in range(n_c)]
+        b = [J[c][train[c]].T @ r[c][train[c]] for c in range(n_c)]
+        rr = np.array([r[c][train[c]] @ r[c][train[c]] for c in range(n_c)])
+        # a channel held out as a whole has no training samples: its level is sigma_ref
+        sig2 = np.where(n_tr > 0, np.maximum(rr / np.maximum(n_tr, 1.0), scorer.floor**2), sigma_ref**2)
+        delta = np.zeros(len(lam))
+        for _ in range(ITERATIONS):
+            w = nu / sig2
+            A = np.diag(lam) + sum(wc * Gc for wc, Gc in zip(w, G))
+            delta = np.linalg.solve(A, sum(wc * bc for wc, bc in zip(w, b)))
+            rss = np.array([rr[c] - 2 * delta @ b[c] + delta @ G[c] @ delta for c in range(n_c)])
+            sig2 = np.where(n_tr > 0, np.maximum(np.maximum(rss, 0.0) / np.maximum(n_tr, 1.0), scorer.floor**2),
+                            sig2)
+        for c in range(n_c):
+            if not held[c].any():
+                continue
+            e = r[c][held[c]] - J[c][held[c]] @ delta
+            total += nu[c] * (e @ e) / sig2[c] + nu[c] * held[c].sum() * np.log(sig2[c])
+    return float(total)
+
+
+def cv_gains(scorer, problem, base_prediction, cand_prediction, model) -> dict:
+    """{"passages": gain or None, "channels": gain or None} of a candidate over the base
+    (None: the split has fewer than two folds, or one fold carries the whole change)."""
+    out = {}
+    change = cand_prediction - base_prediction
+    sigma_ref = scorer.evaluate(problem, base_prediction)[2]
+    u = scorer.usable
+    energy = np.where(u, (change / sigma_ref[:, None]) ** 2, 0.0)
+    for name, folds in (("passages", passage_folds(problem, model)), ("channels", channel_folds(problem))):
+        shares = np.array([energy[f].sum() for f in folds]) / max(energy.sum(), 1e-300)
+        if len(folds) < 2 or shares.max() > ONE_FOLD_SHARE:
+            out[name] = None
+            continue
+        out[name] = (held_out_score(scorer, problem, base_prediction, folds, sigma_ref)
+                     - held_out_score(scorer, problem, base_prediction, folds, sigma_ref, change=change))
+    return out
