@@ -18,7 +18,7 @@ supported (a gap that closes, "bilinear" support).  Three models are set side by
 Why that reading: the fully supported column of Tables 4-5 alone fixes the support below
 the pad and the wheel load (``fit_support_below_pad``, quasi-static influence lines):
 the fit gives about K_b and a wheel load equal to the whole 20 t axle.  With 002's own
-stiffnesses a sleeper with no ballast at all raises the deflection by 60-70 %, not 13 %.
+stiffnesses a sleeper with no ballast at all raises the deflection by more than half, not 13 %.
 The speed is not given in 002; the passages run at 100 km/h, far below the critical
 speed (a row checks that 30 km/h gives the same within 2 %).
 """
@@ -206,8 +206,8 @@ def section(reduced: bool = False) -> Section:
         compare("002 fit of Table 4 (fully): wheel load vs the whole 20 t axle", axle_N, P_fit, 0.05,
                 "the same fit; half the axle (one wheel) would be a ratio of 2", "N"),
     ]
-    tables = (("2-3", TABLE_2_3, loads, "axle load {} t", "{} t"), ("4-5", TABLE_4_5, pads, "pad {}e8 N/m", "{}e8 N/m"))
-    for table, paper_tab, keys, label, _ in tables:
+    tables = (("2-3", TABLE_2_3, loads, "axle load {:g} t"), ("4-5", TABLE_4_5, pads, "pad {:g}e8 N/m"))
+    for table, paper_tab, keys, label in tables:
         for key in keys:
             for state in STATES:
                 fitted = key == (DEFAULT_AXLE_T if table == "2-3" else 2.4) and state in ("unsupported", "partially")
