@@ -219,7 +219,7 @@ def section(reduced: bool = False) -> Section:
             ratio_paper = paper_value(paper_tab, key, "unsupported") / paper_value(paper_tab, key, "fully")
             ratio_read = vals[("reading", table, key, "unsupported")] / vals[("reading", table, key, "fully")]
             rows.append(compare(f"002 Table {table}, {label.format(key)}, unsupported / fully: reading",
-                                ratio_paper, ratio_read, READING_TOL, "ratio of the two rows above"))
+                                ratio_paper, ratio_read, READING_TOL, "unsupported over fully, from the rows above"))
     c = {s: vals[("consistent", "2-3", DEFAULT_AXLE_T, s)] for s in STATES}
     for state in STATES:
         p = paper_value(TABLE_2_3, DEFAULT_AXLE_T, state)
