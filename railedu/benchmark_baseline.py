@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from railedu.solver import prepare
+from railedu.solver import prepare, quasi_static_start
 from railedu.static import static_equilibrium
 
 
@@ -68,13 +68,14 @@ def simulate_dense(sc, n_steps: int | None = None, tol: float = 1e-13, max_iter:
     C = sp.block_diag([tm.C, sp.csr_matrix(vm.C)]).toarray() if n_v else tm.C.toarray()
     K = sp.block_diag([tm.K, sp.csr_matrix(vm.K)]).toarray() if n_v else tm.K.toarray()
     S = M + gamma * dt * C + beta * dt * dt * K
-    u = np.concatenate([st.u_t, st.u_v])
-    v = np.zeros(n)
-    a = np.zeros(n)
+    u_t, v_t, a_t, u_v, v_v, a_v = quasi_static_start(system, st, dt, n_all)   # as the fast solver starts
+    u = np.concatenate([u_t, u_v])
+    v = np.concatenate([v_t, v_v])
+    a = np.concatenate([a_t, a_v])
     U = np.zeros((n_steps + 1, n))
     A = np.zeros((n_steps + 1, n))
     force = np.zeros((n_w, n_steps + 1))
-    U[0] = u
+    U[0], A[0] = u, a
     force[:, 0] = st.contact_force_N
     d = np.zeros(n_w)
     for step in range(1, n_steps + 1):

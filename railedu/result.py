@@ -51,6 +51,7 @@ class Result:
     wall_s: float
     window: int = 0
     bandwidth: int = 0
+    loop_s: float = 0.0          # time spent in the compiled time-step loop [s] (wall_s includes setup)
     success: bool = True
     message: str = "ok"
 

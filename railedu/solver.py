@@ -112,6 +112,27 @@ def prepare(sc: Scenario, n_steps: int | None = None):
     return system, kin, n_steps
 
 
+def quasi_static_start(system, st, dt: float, n_steps: int):
+    """Initial u, v, a of track and vehicle: the static state, moving with the vehicle.
+
+    A vehicle that is already running carries its deflection bowl along: u(x - v t) has
+    the velocity -v du/dx, not zero.  Starting at rest would launch a transient (waves of
+    several m/s^2 ahead of the wheels).  The static states at steps 0, 1, 2 (the vehicle
+    moved on by v dt, 2 v dt) give v0 = (-3 u0 + 4 u1 - u2) / (2 dt) and
+    a0 = (u0 - 2 u1 + u2) / dt^2 (second-order differences): the quasi-static motion at
+    t = 0, from which only the dynamic part of the response has to grow.
+    """
+    n_t, n_v = system.track_model.n_dof, system.vehicle_model.n_dof
+    if n_steps < 2:
+        return st.u_t.copy(), np.zeros(n_t), np.zeros(n_t), st.u_v.copy(), np.zeros(n_v), np.zeros(n_v)
+    s1 = static_equilibrium(system, 1)
+    s2 = static_equilibrium(system, 2)
+    out = []
+    for u0, u1, u2 in ((st.u_t, s1.u_t, s2.u_t), (st.u_v, s1.u_v, s2.u_v)):
+        out += [u0.copy(), (-3 * u0 + 4 * u1 - u2) / (2 * dt), (u0 - 2 * u1 + u2) / dt**2]
+    return tuple(out)
+
+
 def static_solve(sc: Scenario) -> StaticResult:
     """Static equilibrium with the vehicle at its start position (t = 0)."""
     validate_scenario(sc)
@@ -132,8 +153,7 @@ def simulate(sc: Scenario, progress=None) -> Result:
     n_t, n_v, n_w = tm.n_dof, vm.n_dof, vm.n_wheels
     n_g = len(tm.gap_top_dof)
     n_s = len(system.sensors.names)
-    u_t, v_t, a_t = st.u_t.copy(), np.zeros(n_t), np.zeros(n_t)
-    u_v, v_v, a_v = st.u_v.copy(), np.zeros(n_v), np.zeros(n_v)
+    u_t, v_t, a_t, u_v, v_v, a_v = quasi_static_start(system, st, sc.solver.dt_s, n_steps)
     n_out = n_steps + 1
     sens_u = np.zeros((n_s, n_out))
     sens_v = np.zeros((n_s, n_out))
@@ -149,8 +169,10 @@ def simulate(sc: Scenario, progress=None) -> Result:
     iters = np.zeros(n_out, dtype=np.int64)
     s = sc.solver
     chunks = [(0, n_steps)] if progress is None else _chunks(n_steps, 20)
+    loop_s = 0.0
     for n0, n1 in chunks:
         span = slice(n0, n1 + 1)
+        t_loop = time.perf_counter()
         status, step, _ = run_newmark(
             s.dt_s, s.beta, s.gamma, s.contact_tolerance_m, s.max_iterations,
             system.S_band, system.bandwidth, system.indptr, system.indices, system.kdata, system.cdata,
@@ -163,6 +185,7 @@ def simulate(sc: Scenario, progress=None) -> Result:
             kin.acceleration_ms2[span],
             system.sensors.dofs, system.sensors.N, sens_u[:, span], sens_v[:, span], sens_a[:, span],
             force[:, span], gapf[:, span], veh[:, span], env_dofs, env_max, env_min, iters[span])
+        loop_s += time.perf_counter() - t_loop
         step += n0
         if progress is not None:
             progress(n1 / max(n_steps, 1))
@@ -189,5 +212,5 @@ def simulate(sc: Scenario, progress=None) -> Result:
                   vehicle_dof_names=vm.dof_names, vehicle_dof=veh,
                   sleeper_x_m=tm.node_x_m[tm.sleeper_node],
                   max_rail_deflection_m=env_max, min_rail_deflection_m=env_min,
-                  contact_iterations=iters, n_dof=system.n_dof, n_steps=n_steps, wall_s=wall,
+                  contact_iterations=iters, n_dof=system.n_dof, n_steps=n_steps, wall_s=wall, loop_s=loop_s,
                   window=system.W, bandwidth=system.bandwidth)

@@ -113,7 +113,6 @@ def windowed_inverse_columns(S_band, b, n, cols, tol):
     Returns (Zw, W) with Zw[c, k] = (S^-1)[c - W + k, c] for the DOFs c in ``cols``
     (other rows zero).  tol = 0 keeps whole columns (exact).
     """
-    Zw_full = np.zeros((n, 0))
     cols = np.asarray(cols)
     W = 0
     chunks = []
@@ -136,7 +135,6 @@ def windowed_inverse_columns(S_band, b, n, cols, tol):
         for k, ck in enumerate(c):
             lo, hi = max(ck - W, 0), min(ck + W, n - 1)
             Zw[ck, lo - ck + W:hi - ck + W + 1] = X[lo:hi + 1, k]
-    del Zw_full
     return Zw, W
 
 
