@@ -27,7 +27,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from railedu import elements
+
 
 
 @dataclass(frozen=True)

@@ -126,9 +126,9 @@ class StaticResult:
     """Static equilibrium at the start position.
 
     node_x_m (n_nodes,), rail_deflection_m (n_nodes,); sleeper_x_m, sleeper_deflection_m
-    (n_sleepers,) (NaN-free: zeros where a track has no sleeper masses is avoided by
-    omitting them: the array is then empty); wheel_x_m, contact_force_N (n_w,);
-    channels / values at the sensors in channel units.
+    (n_sleepers,), empty for a track without sleeper masses; wheel_x_m, contact_force_N
+    (n_w,); channels / channel_values at the sensors in channel units (deflections only;
+    a static state has no velocity or acceleration, reported as 0).
     """
     scenario: object
     node_x_m: np.ndarray

@@ -21,7 +21,7 @@ from railedu.contact import Contact, Irregularity, WheelFlat, validate_contact, 
 from railedu.errors import InputError, require_positive
 from railedu.motion import Motion, validate_motion
 from railedu.track import Defect, Layer, Rail, Track, validate_track
-from railedu.vehicle import MovingLoad, MovingMass, QuarterCar, RailVehicle, vehicle_model
+from railedu.vehicle import MovingLoad, MovingMass, QuarterCar, vehicle_model
 
 
 @dataclass(frozen=True)

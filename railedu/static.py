@@ -6,7 +6,8 @@ Unknowns: track DOFs u_t and vehicle DOFs u_v.  Residual
 
 with the same nonlinear elements as the time-step loop (wheel contacts, ballast gaps).
 Newton's method with the tangent K + sum_i phi_i' c_i c_i^T, sparse LU, converged to
-``tol`` [m] in the displacement increment.  A wheel off the modelled rail stands on an
+``tol`` [m] in the displacement increment (or 1e-11 of the largest displacement, the
+rounding floor, when deflections are large).  A wheel off the modelled rail stands on an
 equivalent spring k_v in series with its contact: its closure obeys
 z_w - s = d + phi(d) / k_v.
 """
@@ -124,7 +125,7 @@ def static_equilibrium(system: System, step: int = 0, tol: float = 1e-13, max_it
             raise SolverError(f"static equilibrium: non-finite update at iteration {it}; "
                               "the vehicle is not held by the track (a wheel without contact?)")
         u = u + du
-        if np.max(np.abs(du)) < tol:
+        if np.max(np.abs(du)) < max(tol, 1e-11 * np.max(np.abs(u))):   # rounding floor of large deflections
             break
     else:
         raise SolverError(f"static equilibrium did not converge in {max_iter} iterations "

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
+
 
 from railedu import banded, elements
 from railedu.contact import LAWS, hertz_linear_stiffness_N_per_m, rail_irregularity_m, wheel_flat_depth_m

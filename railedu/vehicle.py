@@ -18,7 +18,7 @@ tests check these matrices against that derivation.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 

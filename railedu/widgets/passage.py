@@ -7,7 +7,7 @@ place.  No physics here: only scenario fields are set.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import ipywidgets as widgets
 import numpy as np
