@@ -8,6 +8,6 @@ model it, fit it, and show the fit improve.
 See docs/diagnosis.md for the method and the benchmark on concealed effects.
 """
 from railedu.diagnose.engine import CATALOGUE, diagnose
-from railedu.diagnose.cli import main, run
+from railedu.diagnose.cli import run
 
-__all__ = ["diagnose", "run", "main", "CATALOGUE"]
+__all__ = ["diagnose", "run", "CATALOGUE"]

@@ -1,5 +1,6 @@
+"""``python -m railedu.diagnose ...`` is ``railedu diagnose ...``."""
 import sys
 
-from railedu.diagnose.cli import main
+from railedu.cli import main
 
-sys.exit(main())
+sys.exit(main(["diagnose", *sys.argv[1:]]))
