@@ -107,14 +107,43 @@ class System:
         return self.track_model.n_dof + self.vehicle_model.n_dof
 
 
-def windowed_inverse_columns(S_band, b, n, cols, tol):
+def windowed_inverse_columns(S_band, b, n, cols, tol, S_ab=None):
     """Columns of S^-1 at ``cols``, truncated to +-W rows where |entry| > tol * max.
 
     Returns (Zw, W) with Zw[c, k] = (S^-1)[c - W + k, c] for the DOFs c in ``cols``
-    (other rows zero).  tol = 0 keeps whole columns (exact).
+    (other rows zero).  tol = 0 keeps whole columns (exact, O(n^2) work).
+
+    With tol > 0, W is measured on every 32nd column (full solves with the factor
+    S_band), then the columns are computed block by block on a local part of S (rows
+    W beyond the block on each side, cut out of the band S_ab and factorised): the
+    local and the global columns differ only through entries that are already below
+    tol at the cut, so the work is linear in n.
     """
     cols = np.asarray(cols)
-    W = 0
+    if tol <= 0 or S_ab is None:
+        return _full_columns(S_band, n, cols, n if tol <= 0 else None, tol)
+    sample = np.unique(np.concatenate([cols[::32], cols[-1:]]))
+    _, W = _full_columns(S_band, n, sample, None, tol)
+    Zw = np.zeros((n, 2 * W + 1))
+    block = 256
+    for start in range(0, len(cols), block):
+        c = cols[start:start + block]
+        lo, hi = max(int(c.min()) - 2 * W, 0), min(int(c.max()) + 2 * W + 1, n)
+        ab = S_ab[:, lo:hi].copy()
+        for j in range(min(b, hi - lo)):          # entries coupling to rows above lo: cut
+            ab[:b - j, j] = 0.0
+        E = np.zeros((hi - lo, len(c)))
+        E[c - lo, np.arange(len(c))] = 1.0
+        X = sla.cho_solve_banded((sla.cholesky_banded(ab, lower=False), False), E)
+        for k, ck in enumerate(c):
+            r0, r1 = max(ck - W, 0), min(ck + W, n - 1)
+            Zw[ck, r0 - ck + W:r1 - ck + W + 1] = X[r0 - lo:r1 - lo + 1, k]
+    return Zw, W
+
+
+def _full_columns(S_band, n, cols, W_fixed, tol):
+    """Whole columns of S^-1 (by the factor), windowed to W_fixed or to the measured W."""
+    W = 0 if W_fixed is None else W_fixed
     chunks = []
     for start in range(0, len(cols), 512):
         c = cols[start:start + 512]
@@ -122,13 +151,11 @@ def windowed_inverse_columns(S_band, b, n, cols, tol):
         E[c, np.arange(len(c))] = 1.0
         X = sla.cho_solve_banded((S_band, False), E)
         chunks.append((c, X))
-        if tol > 0:
+        if W_fixed is None:
             for k, ck in enumerate(c):
                 col = np.abs(X[:, k])
                 big = np.flatnonzero(col > tol * col.max())
                 W = max(W, int(ck - big.min()), int(big.max() - ck))
-        else:
-            W = n
     W = min(W, n)
     Zw = np.zeros((n, 2 * W + 1))
     for c, X in chunks:
@@ -186,7 +213,7 @@ def build_system(tm: TrackModel, vm: VehicleModel, contact, kin: Kinematics, dir
     indptr, indices, kdata, cdata = banded.shared_pattern(tm.K, tm.C)
     n = tm.n_dof
     rail_cols = np.sort(np.concatenate([tm.rail_w_dof, tm.rail_theta_dof]))
-    Zw, W = windowed_inverse_columns(S_band, b, n, rail_cols, window_tol)
+    Zw, W = windowed_inverse_columns(S_band, b, n, rail_cols, window_tol, banded.to_upper_band(S, b))
     n_g = len(tm.gap_top_dof)
     gap_cols = np.zeros((n_g, n))
     if n_g:
