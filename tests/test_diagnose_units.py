@@ -144,3 +144,17 @@ def test_leave_one_channel_out_uses_the_reference_level_for_the_held_out_channel
     s = held_out_score(scorer, problem, bumps, folds, np.full(2, 0.01))
     n = y.size
     assert s == pytest.approx(n + n * np.log(1e-4), rel=0.01)   # chi^2 / n = 1 +- 0.05 for n = 1600
+
+
+def test_support_tie_break_decides_a_near_tie_by_the_width_of_the_basin():
+    # within the ambiguity margin the fitted span decides; outside it the evidence does
+    from types import SimpleNamespace as NS
+    from railedu.diagnose.engine import AMBIGUITY_MARGIN, support_tie_break
+    u = (NS(key="unsupported_sleeper"), NS(structure=30), 56.0)
+    narrow = (NS(key="soft_spot"), NS(structure=(30, 31)), 58.0)
+    broad = (NS(key="soft_spot"), NS(structure=(30, 32)), 53.0)
+    assert support_tie_break([narrow, u])[0].key == "unsupported_sleeper"
+    assert support_tie_break([u, broad])[0].key == "soft_spot"
+    far = (NS(key="soft_spot"), NS(structure=(30, 31)), 56.0 + AMBIGUITY_MARGIN + 1.0)
+    assert support_tie_break([u, far]) is far
+    assert support_tie_break([u]) is u

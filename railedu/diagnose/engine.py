@@ -41,6 +41,8 @@ CV_FROM_ROUND = 2
 SUPPORT_PAIR = ("unsupported_sleeper", "soft_spot")
 #: At most this many candidates per group are simulated with the solver in one round.
 MAX_JUDGED = 4
+#: A soft spot over at most this many sleepers is as narrow as one unsupported sleeper's basin.
+NARROW_SPAN = 2
 
 CATALOGUE = (
     H.Hypothesis("speed_change", "speed_change", 0, "the train was accelerating or braking", H.fit_speed_change),
@@ -137,6 +139,57 @@ def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round
     return (hyp, c, dbic_full) if passed else None
 
 
+def support_tie_break(options, margin: float = AMBIGUITY_MARGIN):
+    """Choose between judged support options [(hyp, candidate, Delta BIC, ...)].
+
+    The solver's evidence decides, unless the best unsupported sleeper and the best soft spot
+    are within ``margin`` of each other (a tie: both explain a deeper basin near one place).
+    Then the width of the basin decides: a soft spot fitted over at most ``NARROW_SPAN``
+    sleepers is no wider than the basin of one sleeper without ballast (the rail's bending
+    spreads either over several sleepers), so the single sleeper, the simpler structure, is
+    kept; a soft spot over three or more sleepers is a broad basin and is kept itself."""
+    best = max(options, key=lambda o: o[2])
+    by_key = {}
+    for o in options:
+        if o[0].key not in by_key or o[2] > by_key[o[0].key][2]:
+            by_key[o[0].key] = o
+    u, s = by_key.get("unsupported_sleeper"), by_key.get("soft_spot")
+    if u is None or s is None or abs(u[2] - s[2]) >= margin:
+        return best
+    a, b = s[1].structure
+    return u if b - a + 1 <= NARROW_SPAN else s
+
+
+def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, round_, log):
+    """An unsupported sleeper and a soft spot look alike on the surrogate: judge the other one
+    with the solver too (and, for a narrow soft spot, an unsupported sleeper under each of its
+    sleepers) and choose by support_tie_break.  Returns ((hyp, candidate, Delta BIC), the
+    surrogate Delta BIC of the choice)."""
+    options = [judged]
+    for h2, c2, d2 in cands:
+        if h2.key in SUPPORT_PAIR and h2.key != judged[0].key and d2 > _threshold(h2.key, threshold):
+            other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log)
+            if other is not None:
+                options.append((*other, d2))
+    soft = [o for o in options if o[0].key == "soft_spot"]
+    if soft:
+        a, b = max(soft, key=lambda o: o[2])[1].structure
+        unsup = next(h for h in CATALOGUE if h.key == "unsupported_sleeper")
+        done = {c2.structure for h2, c2, _ in cands if h2.key == unsup.key}
+        for k in range(a, b + 1) if b - a + 1 <= NARROW_SPAN else ():
+            if k in done:
+                continue
+            c = unsup.fit(fitter, structure=k)
+            if c is None:
+                continue
+            d = scorer.delta_bic(state.obj, c.obj, c.n_params)
+            other = _judge(problem, scorer, state, unsup, c, d, fitter, threshold, round_, log)
+            if other is not None:
+                options.append((*other, d))
+    choice = support_tie_break(options)
+    return choice[:3], choice[3]
+
+
 def _threshold(key, threshold):
     """The acceptance threshold of a hypothesis (its own where calibration gave one)."""
     if threshold != ACCEPT_DELTA_BIC:
@@ -181,13 +234,8 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                 if judged is None:
                     continue
                 if hyp.key in SUPPORT_PAIR:
-                    # an unsupported sleeper and a soft spot look alike on the surrogate: judge the
-                    # other one with the solver too and keep the one the solver's evidence prefers
-                    for h2, c2, d2 in cands:
-                        if h2.key in SUPPORT_PAIR and h2.key != hyp.key and d2 > _threshold(h2.key, threshold):
-                            other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log)
-                            if other is not None and other[2] > judged[2]:
-                                judged, dbic = other, d2
+                    judged, dbic = _support_choice(problem, scorer, state, (*judged, dbic), cands, fitter,
+                                                   threshold, round_, log)
                 hyp, c, dbic_full = judged
                 found = (hyp, c, dbic_full, state)
                 for h2, c2, d2 in cands:
