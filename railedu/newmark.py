@@ -88,6 +88,16 @@ def _force(law, q, qdot_pred, q_pred, C_H, k_lin, k_gap, c_gap, smooth, g_over_b
 
 
 @njit
+def _forces(law, q, qdp, qp, C_H, k_lin, gap_k, gap_c, smooth, g_over_bdt, n_c, n_nl, f, df):
+    """phi(q) and phi'(q) of every nonlinear element: contacts 0..n_c-1, then the gaps."""
+    for i in range(n_nl):
+        gap = i >= n_c
+        f[i], df[i] = _force(law, q[i], qdp[i], qp[i], C_H, k_lin,
+                             gap_k[i - n_c] if gap else 0.0, gap_c[i - n_c] if gap else 0.0,
+                             smooth, g_over_bdt, gap)
+
+
+@njit
 def run_newmark(dt, beta, gamma, tol, max_iter,
                 # track
                 ub, bw, indptr, indices, kdata, cdata, Zw, W,
@@ -219,11 +229,7 @@ def run_newmark(dt, beta, gamma, tol, max_iter,
             it = 0
             while not converged and it < max_iter:
                 it += 1
-                for i in range(n_nl):
-                    f[i], df[i] = _force(law, q[i], qdp[i], qp[i], C_H, k_lin,
-                                         gap_k[i - n_c] if i >= n_c else 0.0,
-                                         gap_c[i - n_c] if i >= n_c else 0.0,
-                                         gap_smooth, g_over_bdt, i >= n_c)
+                _forces(law, q, qdp, qp, C_H, k_lin, gap_k, gap_c, gap_smooth, g_over_bdt, n_c, n_nl, f, df)
                 for i in range(n_nl):
                     s = q[i] - q0[i]
                     for k in range(n_nl):
@@ -242,11 +248,7 @@ def run_newmark(dt, beta, gamma, tol, max_iter,
                 iters_out[n] = it
                 return 2, n, 0
             iters_out[n] = it
-            for i in range(n_nl):
-                f[i], df[i] = _force(law, q[i], qdp[i], qp[i], C_H, k_lin,
-                                     gap_k[i - n_c] if i >= n_c else 0.0,
-                                     gap_c[i - n_c] if i >= n_c else 0.0,
-                                     gap_smooth, g_over_bdt, i >= n_c)
+            _forces(law, q, qdp, qp, C_H, k_lin, gap_k, gap_c, gap_smooth, g_over_bdt, n_c, n_nl, f, df)
             # ---- accelerations with the nonlinear forces, then the Newmark update
             for j in range(n_c):
                 if f[j] != 0.0:
