@@ -128,8 +128,21 @@ def run_case(args):
             "truth_parameters": case.truth["effects"], "found_parameters": [f["parameters"] for f in js["findings"]],
             "hit": all(t in found for t in truth_names), "n_hit": sum(t in found for t in truth_names),
             "extra": [f for f in found if f not in truth_names], "rms_reduction": 1 - rep.relative_final_rms,
+            "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
+            "rms_reduction_scatter_only": 1 - _relative(rep, rep.scatter_only_rms),
+            "rms_reduction_by_findings": 1 - _relative(rep, rep.final_rms, rep.scatter_only_rms),
+            "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
             "channels": list(case.recording.channels)}
+
+
+def _relative(rep, after, before=None):
+    """RMS after / before over all channels, each relative to its signal (as the report's)."""
+    before = rep.baseline_rms if before is None else before
+    sig = {k: float(np.sqrt(np.mean(np.square(rep.recorded[i])))) for i, k in enumerate(rep.channels)}
+    b = sum((before[k] / sig[k]) ** 2 for k in rep.channels if sig[k] > 0)
+    a = sum((after[k] / sig[k]) ** 2 for k in rep.channels if sig[k] > 0)
+    return float(np.sqrt(a / b)) if b > 0 else 1.0
 
 
 def wilson(k, n, z=1.96):
@@ -171,8 +184,15 @@ def table(results) -> str:
     perrs = [v for r in results for v in r["param_errors"].values() if np.isfinite(v)]
     rate("fitted parameters within 30 %", sum(v <= 0.3 for v in perrs), len(perrs), "all")
     m, lo, hi = boot_median([r["rms_reduction"] for r in effect_cases])
-    rows.append(f"| median RMS residual reduction, effect cases | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
+    rows.append(f"| median RMS residual reduction, believed -> final model, effect cases | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
                 f"| >= 70 % |")
+    for label, key, group in (("the same, null cases (the fitted scatter alone, no finding)", "rms_reduction", nulls),
+                              ("the same, effect cases, deflection channels only", "rms_reduction_deflection",
+                               effect_cases),
+                              ("effect cases: scatter-only fit -> final model (the findings' own share)",
+                               "rms_reduction_by_findings", effect_cases)):
+        m, lo, hi = boot_median([r.get(key, float("nan")) for r in group])
+        rows.append(f"| {label} | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | (information) |")
     m, lo, hi = boot_median([r["param_errors"][k] for r in results for k in r["param_errors"]])
     rows.append(f"| median parameter error | {100 * m:.1f} % | {100 * lo:.1f}-{100 * hi:.1f} % | |")
     w = [r["wall_s"] for r in results]

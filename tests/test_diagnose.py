@@ -50,6 +50,8 @@ def test_healthy_track_with_scatter_gives_no_finding():
     rep = diagnose(case.recording, case.scenario)
     assert rep.findings == ()
     assert "No finding" in rep.summary()
+    # with nothing found, the final model is the believed one with the track's scatter fitted
+    assert rep.final_rms == rep.scatter_only_rms
 
 
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():

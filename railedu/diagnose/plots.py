@@ -19,7 +19,7 @@ def plot_report(report, path=None, fig=None):
         ax = fig.add_subplot(gs[c, :])
         ax.plot(report.t_s, report.recorded[c], color="k", lw=0.9, label="recording")
         ax.plot(report.t_s, report.before[c], color="tab:red", lw=0.8, ls="--", label="believed model")
-        ax.plot(report.t_s, report.after[c], color="tab:blue", lw=0.9, label="after the findings")
+        ax.plot(report.t_s, report.after[c], color="tab:blue", lw=0.9, label="final model (findings, fitted scatter)")
         ax.set_ylabel(name.replace("@", "\n@ ") + " m")
         if "deflection" in name:
             ax.invert_yaxis()

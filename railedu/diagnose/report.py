@@ -2,8 +2,14 @@
 
 ``Report.to_json()`` gives the ``railedu-diagnosis/1`` document (baseline_rms, final_rms,
 findings with effect, parameters, where, rms_reduction, evidence, explanation; plus
+scatter_only_rms,
 intervals, alignment, sensor checks, localisation, what cannot be told apart and the
-search log).  ``Report.summary()`` is the plain-word text; ``Report.plot(path)`` draws
+search log).  ``baseline_rms``: the believed model at the measured speed (sensor offsets
+removed); ``final_rms``: the final model, findings added and its discrepancy terms (the
+track's sleeper-to-sleeper scatter, load and level, timing, offsets) fitted;
+``scatter_only_rms``: the believed model with only those terms fitted, i.e. what the normal
+scatter of a real track explains without any finding.  A finding's own ``rms_reduction``
+compares the fitted models just before and after it was added.  ``Report.summary()`` is the plain-word text; ``Report.plot(path)`` draws
 every channel before and after, and the residual by axle and sensor.
 """
 from __future__ import annotations
@@ -73,6 +79,7 @@ class Report:
     before: np.ndarray = field(repr=False, default=None)
     after: np.ndarray = field(repr=False, default=None)
     channels: tuple = ()
+    scatter_only_rms: dict = field(default_factory=dict)
 
     def to_json(self) -> dict:
         loc = dict(self.localisation)
@@ -80,6 +87,7 @@ class Report:
                                  "relative_rms": np.round(loc["axle_by_sensor"], 4).tolist()}
         loc["support_factor_by_sleeper"] = {str(k): round(v, 3) for k, v in loc["support_factor_by_sleeper"].items()}
         return {"format": FORMAT, "baseline_rms": self.baseline_rms, "final_rms": self.final_rms,
+                "scatter_only_rms": self.scatter_only_rms,
                 "findings": [f.to_dict() for f in self.findings], "alignment": self.alignment,
                 "sensor_checks": [{"channel": c.channel, "note": c.note(), "offset": round(c.offset, 6),
                                    "drift": round(c.drift, 6), "clipped_samples": c.clipped_samples,
@@ -105,6 +113,10 @@ class Report:
         for c in self.sensor_checks:
             if c.note() != "ok":
                 lines.append(f"Sensor {c.channel}: {c.note()}.")
+        for ch in self.localisation.get("model_form_channels", []):
+            lines.append(f"Channel {ch}: the believed model reproduces almost nothing of it, even with the track's "
+                         "scatter fitted (model-form error, e.g. a beam theory without shear); support, pad, load "
+                         "and speed effects were judged without it.")
         if not self.findings:
             lines.append("No finding: nothing the catalogue knows explains the residual better than the normal "
                          "sleeper-to-sleeper scatter of a real track.")
@@ -117,9 +129,13 @@ class Report:
         e = np.sqrt(np.mean([v**2 for v in self.final_rms.values()]))
         per = "; ".join(f"{k}: {self.baseline_rms[k]:.4g} -> {self.final_rms[k]:.4g}" for k in self.baseline_rms)
         lines.append(f"RMS residual per channel, believed model -> final model: {per}.")
+        if self.scatter_only_rms:
+            sc = "; ".join(f"{k}: {v:.4g}" for k, v in self.scatter_only_rms.items())
+            lines.append(f"The normal sleeper-to-sleeper scatter of a track, fitted alone, leaves: {sc}.")
         if self.findings:
             lines.append(f"After adding {', '.join(self.effects)} the RMS residual fell by "
-                         f"{100 * (1 - self.relative_final_rms):.0f} % (all channels, each relative to its signal).")
+                         f"{100 * (1 - self.relative_final_rms):.0f} % (all channels, each relative to its signal; "
+                         "the track's scatter fitted as well).")
         del b, e
         return "\n".join(lines)
 
@@ -127,14 +143,31 @@ class Report:
     def relative_final_rms(self) -> float:
         """RMS residual after / before over all channels, each channel in units of its own signal
         RMS (so the channel with the largest mismatch counts most, whatever its unit)."""
-        sig = {k: float(np.sqrt(np.mean(np.square(self.recorded[i])))) for i, k in enumerate(self.channels)}
-        before = sum((self.baseline_rms[k] / sig[k]) ** 2 for k in self.channels if sig[k] > 0)
-        after = sum((self.final_rms[k] / sig[k]) ** 2 for k in self.channels if sig[k] > 0)
+        return self.relative_rms_of()
+
+    def relative_rms_of(self, quantity_suffix: str = "") -> float:
+        """As ``relative_final_rms``, over the channels whose quantity ends with ``quantity_suffix``
+        (e.g. "deflection_mm"; "" for all); 1.0 when there is none."""
+        chans = [k for k in self.channels if k.partition("@")[0].endswith(quantity_suffix)]
+        sig = {k: float(np.sqrt(np.mean(np.square(self.recorded[self.channels.index(k)])))) for k in chans}
+        before = sum((self.baseline_rms[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
+        after = sum((self.final_rms[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
         return float(np.sqrt(after / before)) if before > 0 else 1.0
 
     def plot(self, path=None):
         from railedu.diagnose.plots import plot_report
         return plot_report(self, path)
+
+
+def fitted(problem, scorer, prediction) -> np.ndarray:
+    """The prediction with its discrepancy terms fitted (support and pad scatter, load and level,
+    time shift, speed scale, offset and drift per channel; railedu.diagnose.select), at the
+    usable samples; elsewhere the prediction itself.  (n_c, n_w)."""
+    _, delta, _, _ = scorer.evaluate(problem, prediction)
+    out = np.array(prediction, float)
+    for c in range(problem.n_channels):
+        out[c][scorer.usable[c]] += scorer.J[c] @ delta
+    return out
 
 
 def _rms(problem, pred):
@@ -190,7 +223,8 @@ def _explain(effect, params):
         return effect
 
 
-def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s, n_full, threshold) -> Report:
+def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s, n_full, threshold,
+                model_form_channels=()) -> Report:
     findings = []
     for c in problem.checks:
         if c.clipped:
@@ -206,7 +240,7 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                                     "value just inside it", _explain("sensor_clipping", params)))
     prev = base.full
     for hyp, cand, dbic, before in accepted:
-        red = _rel(problem, before.full, cand.prediction)
+        red = _rel(problem, fitted(problem, scorer, before.full), fitted(problem, scorer, cand.prediction))
         notes = "; ".join(cand.notes)
         ev = (f"Delta BIC = {dbic:.0f} (threshold {threshold:.0f}, effective samples {scorer.n_eff_total:.0f}); "
               f"relative RMS residual down by {100 * red:.0f} %" + (f"; {notes}" if notes else ""))
@@ -228,11 +262,14 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                  "passages": [{"channel": c, "axle": j, "t_s": t, "speed_kmh": round(v * 3.6 * problem.sign, 2)}
                               for c, j, t, v in k.table]}
     loc = localise(problem, scorer, base.model, base.full)
+    loc["model_form_channels"] = list(model_form_channels)
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
-    return Report(_rms(problem, base.full), _rms(problem, final.full), tuple(findings), alignment,
+    after = fitted(problem, scorer, final.full)
+    return Report(_rms(problem, base.full), _rms(problem, after), tuple(findings), alignment,
                   tuple(problem.checks), loc, tuple(ambiguities), tuple(log), threshold, wall_s,
-                  problem.t_s, problem.y, base.full, final.full, problem.channels)
+                  problem.t_s, problem.y, base.full, after, problem.channels,
+                  scatter_only_rms=_rms(problem, fitted(problem, scorer, base.full)))
 
 
 def Recording_x(name):  # noqa: N802
