@@ -158,3 +158,36 @@ def test_support_tie_break_decides_a_near_tie_by_the_width_of_the_basin():
     far = (NS(key="soft_spot"), NS(structure=(30, 31)), 56.0 + AMBIGUITY_MARGIN + 1.0)
     assert support_tie_break([u, far]) is far
     assert support_tie_break([u]) is u
+
+
+def test_a_channel_the_model_cannot_reproduce_is_left_out_of_the_support_evidence():
+    """A recording made by the believed model itself is reproduced on every channel (all kept);
+    replace its acceleration channel by the same samples in random order (same RMS, nothing a
+    track model could predict) and that channel, and only that one, gets weight zero for the
+    quasi-static hypotheses, while deflection channels are always kept."""
+    from dataclasses import replace
+    from railedu.motion import Motion
+    from railedu.recording import add_noise, band_limit, resample
+    from railedu.scenario import Scenario, Sensor, SolverSettings
+    from railedu.solver import simulate
+    from railedu.diagnose import engine, select
+    from railedu.diagnose.problem import build_problem
+    sensors_ = (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6),
+                Sensor("rail_acceleration_ms2", 17.4))
+    sc = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
+                  motion=Motion(speed_kmh=90.0, start_x_m=2.0), sensors=sensors_,
+                  solver=SolverSettings(dt_s=1e-4, t_end_s=1.6), name="self")
+    rec = resample(band_limit(simulate(sc).to_recording(), 800.0), 1 / 2000.0)
+    rec = add_noise(rec, {c: (0.003 if "deflection" in c else 0.05) for c in rec.channels}, seed=3)
+    problem = build_problem(rec, sc)
+    scorer, state = engine.baseline(problem)
+    rel = select.relative_residuals(scorer, problem, state.full)
+    assert rel.max() < 0.2          # its own model: noise (3 um of ~1 mm; 0.05 of several m/s^2) and band edges
+    assert select.restrict_to_adequate(scorer, problem, state.full)[1].all()
+    data = list(rec.data)
+    data[2] = np.random.default_rng(0).permutation(data[2])
+    problem = build_problem(replace(rec, data=tuple(data) if isinstance(rec.data, tuple) else np.array(data)), sc)
+    scorer, state = engine.baseline(problem)
+    masked, kept = select.restrict_to_adequate(scorer, problem, state.full)
+    assert kept.tolist() == [True, True, False]
+    assert masked.n_eff_total == pytest.approx(scorer.n_eff[:2].sum(), rel=1e-12)

@@ -26,7 +26,8 @@ from railedu.diagnose import crossval, dynamic, hypotheses as H
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
-from railedu.diagnose.select import ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_BY_HYPOTHESIS, build_scorer
+from railedu.diagnose.select import (ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_BY_HYPOTHESIS, ACCEPT_DELTA_BIC_ROUND_ONE,
+                                     build_scorer, restrict_to_adequate)
 from railedu.vehicle import vehicle_model
 
 MAX_FINDINGS = 3
@@ -41,6 +42,12 @@ CV_FROM_ROUND = 2
 SUPPORT_PAIR = ("unsupported_sleeper", "soft_spot")
 #: At most this many candidates per group are simulated with the solver in one round.
 MAX_JUDGED = 4
+#: Hypotheses that live in the accelerations, judged on every channel; all others are judged on
+#: the channels the believed model can reproduce (railedu.diagnose.select.restrict_to_adequate).
+DYNAMIC = ("wheel_flat", "rail_corrugation")
+#: The surrogate is approximate: a candidate within this of its threshold is still simulated and
+#: judged with the solver (the acceptance itself is always on the solver's Delta BIC).
+SCREEN_MARGIN = 25.0
 #: A soft spot over at most this many sleepers is as narrow as one unsupported sleeper's basin.
 NARROW_SPAN = 2
 
@@ -82,6 +89,17 @@ def _refine_kinematics(fitter, model):
         return H.weighted_residuals(fitter, fitter.surrogate(replace(model, kin=(x[0], x[1], C))))
     sol = least_squares(res, [A, B], x_scale=[0.01, 0.01 * abs(B)], diff_step=[1e-7, 1e-6], max_nfev=30)
     return replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
+
+
+def realign(problem, scorer, state):
+    """Refit the position and speed of the train (A, B; the acceleration kept) after an accepted
+    change, so that the next round's candidates are not credited for re-alignment alone (a
+    speed change, say, that only moves the passage by a millisecond).  Kept if it lowers -2 log L."""
+    model = _refine_kinematics(Fitter(problem, scorer, state), state.model)
+    if model.kin == state.model.kin:
+        return state
+    new = _state(problem, scorer, model)
+    return new if new.obj < state.obj else state
 
 
 def _state(problem, scorer, model, full=None):
@@ -131,7 +149,7 @@ def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round
     # the first effect is judged by its Delta BIC (calibrated on healthy tracks); every further one must
     # also predict held-out passages, so that it cannot merely absorb what an accepted effect left over
     need_cv = CROSS_VALIDATE and round_ >= CV_FROM_ROUND - 1
-    passed = dbic_full > _threshold(hyp.key, threshold) and (cv_ok or not need_cv)
+    passed = dbic_full > _threshold(hyp.key, threshold, round_) and (cv_ok or not need_cv)
     log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
                 "delta_bic_surrogate": round(float(dbic_sur), 1), "delta_bic": round(float(dbic_full), 1),
                 "cv_gain": {k: None if g is None else round(float(g), 1) for k, g in gains.items()},
@@ -167,7 +185,8 @@ def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, ro
     surrogate Delta BIC of the choice)."""
     options = [judged]
     for h2, c2, d2 in cands:
-        if h2.key in SUPPORT_PAIR and h2.key != judged[0].key and d2 > _threshold(h2.key, threshold):
+        near = d2 > _threshold(h2.key, threshold, round_) - SCREEN_MARGIN
+        if h2.key in SUPPORT_PAIR and h2.key != judged[0].key and near:
             other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log)
             if other is not None:
                 options.append((*other, d2))
@@ -190,11 +209,32 @@ def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, ro
     return choice[:3], choice[3]
 
 
-def _threshold(key, threshold):
-    """The acceptance threshold of a hypothesis (its own where calibration gave one)."""
+def _threshold(key, threshold, round_=0):
+    """The acceptance threshold of a hypothesis: its own where calibration gave one.
+
+    ACCEPT_DELTA_BIC_ROUND_ONE holds thresholds calibrated per hypothesis on the first round
+    of healthy tracks (a hypothesis whose null Delta BIC never comes near the common threshold
+    need not wait for it); later rounds, whose null distribution (the residual of an accepted
+    effect) was not calibrated, use the common threshold.  An explicit ``threshold`` other than
+    the default overrides all but corrugation's own."""
     if threshold != ACCEPT_DELTA_BIC:
         return threshold
-    return ACCEPT_DELTA_BIC_BY_HYPOTHESIS.get(key, threshold)
+    if key in ACCEPT_DELTA_BIC_BY_HYPOTHESIS:
+        return ACCEPT_DELTA_BIC_BY_HYPOTHESIS[key]
+    return ACCEPT_DELTA_BIC_ROUND_ONE.get(key, threshold) if round_ == 0 else threshold
+
+
+def _fitters(problem, scorers, state):
+    """One Fitter per scorer ({"all": ..., "quasi": ...}), each with the state's -2 log L under it."""
+    out = {}
+    for key, sc in scorers.items():
+        same = [k for k in out if out[k].scorer is sc]
+        out[key] = out[same[0]] if same else Fitter(problem, sc, replace(state, obj=sc.objective(problem, state.full)))
+    return out
+
+
+def _fitter_for(hyp, fitters):
+    return fitters["all" if hyp.key in DYNAMIC else "quasi"]
 
 
 def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA_BIC,
@@ -210,8 +250,9 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
     base_state = state
     accepted, log, ambiguities = [], [], []
     n_full = 3
+    quasi_scorer, kept = restrict_to_adequate(scorer, problem, state.full)
     for round_ in range(max_findings):
-        fitter = Fitter(problem, scorer, state)
+        fitters = _fitters(problem, {"all": scorer, "quasi": quasi_scorer}, state)
         taken = {a[1].key for a in accepted}
         found = None
         tried = []
@@ -222,19 +263,21 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                 if any(t[0].key == hyp.key for t in tried):
                     cands.append(next(t for t in tried if t[0].key == hyp.key))
                     continue
-                c = hyp.fit(fitter)
+                f = _fitter_for(hyp, fitters)
+                c = hyp.fit(f)
                 if c is not None:
-                    cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
+                    cands.append((hyp, c, f.scorer.delta_bic(f.state.obj, c.obj, c.n_params)))
             tried = cands
-            cands.sort(key=lambda t: -(t[2] - _threshold(t[0].key, threshold)))
-            for hyp, c, dbic in cands[:MAX_JUDGED]:
-                if dbic <= _threshold(hyp.key, threshold):
-                    break
-                judged = _judge(problem, scorer, state, hyp, c, dbic, fitter, threshold, round_, log)
+            # the strongest evidence first, among those near enough to their own threshold
+            cands.sort(key=lambda t: -t[2])
+            eligible = [t for t in cands if t[2] > _threshold(t[0].key, threshold, round_) - SCREEN_MARGIN]
+            for hyp, c, dbic in eligible[:MAX_JUDGED]:
+                f = _fitter_for(hyp, fitters)
+                judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log)
                 if judged is None:
                     continue
                 if hyp.key in SUPPORT_PAIR:
-                    judged, dbic = _support_choice(problem, scorer, state, (*judged, dbic), cands, fitter,
+                    judged, dbic = _support_choice(problem, f.scorer, f.state, (*judged, dbic), cands, f,
                                                    threshold, round_, log)
                 hyp, c, dbic_full = judged
                 found = (hyp, c, dbic_full, state)
@@ -248,15 +291,18 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                 break
             if found:
                 break
-        n_full += fitter.n_full
+        n_full += sum(f.n_full for f in {id(f): f for f in fitters.values()}.values())
         if not found:
             break
         hyp, c, dbic, before = found
         accepted.append((hyp, c, dbic, before))
-        state = State(c.model, c.prediction, predict_qs(problem, c.model), c.obj)
+        state = realign(problem, scorer, State(c.model, c.prediction, predict_qs(problem, c.model),
+                                               scorer.objective(problem, c.prediction)))
+        n_full += 1
     say("writing the report", 0.95)
     return make_report(problem, scorer, base_state, state, accepted, ambiguities, log,
-                       wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold)
+                       wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold,
+                       model_form_channels=[ch for ch, k in zip(problem.channels, kept) if not k])
 
 
 def round_one_statistics(recording, scenario, n_confirm: int = 3) -> dict:
@@ -264,18 +310,21 @@ def round_one_statistics(recording, scenario, n_confirm: int = 3) -> dict:
     simulated with the solver: the statistic whose null distribution calibrates the threshold."""
     problem = build_problem(recording, scenario)
     scorer, state = baseline(problem)
-    fitter = Fitter(problem, scorer, state)
+    fitters = _fitters(problem, {"all": scorer, "quasi": restrict_to_adequate(scorer, problem, state.full)[0]},
+                       state)
     cands = []
     for hyp in CATALOGUE:
-        c = hyp.fit(fitter)
+        f = _fitter_for(hyp, fitters)
+        c = hyp.fit(f)
         if c is not None:
-            cands.append((hyp, c, scorer.delta_bic(state.obj, c.obj, c.n_params)))
+            cands.append((hyp, c, f.scorer.delta_bic(f.state.obj, c.obj, c.n_params)))
     cands.sort(key=lambda t: -t[2])
     out = {}
     for hyp, c, d in cands:
         if len(out) < n_confirm:
-            c = confirm(problem, scorer, hyp, c, fitter)
-            out[hyp.key] = float(scorer.delta_bic(state.obj, c.obj, c.n_params))
+            f = _fitter_for(hyp, fitters)
+            c = confirm(problem, f.scorer, hyp, c, f)
+            out[hyp.key] = float(f.scorer.delta_bic(f.state.obj, c.obj, c.n_params))
         else:
             out[hyp.key + " (surrogate)"] = float(d)
     return out

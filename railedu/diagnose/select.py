@@ -47,7 +47,17 @@ ACCEPT_DELTA_BIC = 45.0
 #: Hypotheses whose null distribution reaches higher (they can fit model-form error of
 #: another simulator, e.g. lines of its mesh or beam theory) get their own threshold.
 ACCEPT_DELTA_BIC_BY_HYPOTHESIS = {"rail_corrugation": 400.0}
+#: First-round thresholds of hypotheses whose null Delta BIC stayed far below the common one on
+#: the calibration tracks (seeds 900-919: largest -9 soft spot, -6 unsupported sleeper, -2 speed
+#: change, -8 vehicle layout; pad 37 and axle load 11 keep the common 45).  20 is more than 20
+#: above every one of them (Delta BIC 10 is already "very strong" evidence).
+ACCEPT_DELTA_BIC_ROUND_ONE = {"soft_spot": 20.0, "unsupported_sleeper": 20.0, "speed_change": 20.0,
+                              "vehicle_layout": 20.0}
 SCATTER_REACH_M = 3.0
+#: A channel that the believed model (with its discrepancy terms fitted) leaves with a relative RMS
+#: residual above this is dominated by model-form error (e.g. another simulator's beam theory in
+#: rail accelerations); see ``restrict_to_adequate``.
+ADEQUATE_REL_RMS = 0.5
 
 
 @dataclass(frozen=True)
@@ -203,3 +213,35 @@ def build_scorer(problem, base_model, baseline_prediction, predict_qs) -> Scorer
         r = (problem.y[c] - baseline_prediction[c])[u] - J[c] @ delta
         n_eff.append(max(n_use[c] / integrated_autocorrelation(r), 4.0))
     return replace(provisional, n_eff=np.array(n_eff))
+
+
+def relative_residuals(scorer, problem, prediction) -> np.ndarray:
+    """Per channel: RMS of the residual left after the discrepancy terms are fitted, over the RMS of
+    the recorded signal (n_c,).  Near 1: the model reproduces nothing of that channel."""
+    _, delta, _, _ = scorer.evaluate(problem, prediction)
+    out = []
+    for c in range(problem.n_channels):
+        u = scorer.usable[c]
+        y = problem.y[c][u]
+        r = y - prediction[c][u] - scorer.J[c] @ delta
+        out.append(float(np.sqrt(np.mean(r**2)) / max(np.sqrt(np.mean(y**2)), 1e-300)))
+    return np.array(out)
+
+
+def restrict_to_adequate(scorer, problem, prediction):
+    """(scorer, kept (n_c,) bool): the scorer that judges the quasi-static hypotheses.
+
+    A support, pad, load, speed or layout effect changes every channel's prediction a little.
+    On a channel that the believed model cannot reproduce at all (relative residual above
+    ADEQUATE_REL_RMS: model-form error, not noise), that small change is scored against a
+    residual of the size of the signal itself, and the log-likelihood swings by tens of units
+    either way whatever the effect's merit.  Such channels are given weight zero for these
+    hypotheses (their share of effective samples set to 0); deflection channels are always kept,
+    and when nothing would be left the scorer is returned unchanged.  Wheel flats and corrugation
+    live in the accelerations and are judged on every channel."""
+    rel = relative_residuals(scorer, problem, prediction)
+    defl = np.array([q.endswith("deflection_mm") for q in problem.quantities])
+    keep = defl | (rel <= ADEQUATE_REL_RMS)
+    if keep.all() or not keep.any():
+        return scorer, np.ones(problem.n_channels, bool)
+    return replace(scorer, n_eff=np.where(keep, scorer.n_eff, 0.0)), keep
