@@ -33,6 +33,9 @@ LINE_RATIO = 100.0
 LINE_MIN_HZ = 50.0
 HARMONIC_BAND = 0.08
 PROBE_AMPLITUDE_MM = 0.03
+#: A periodic irregularity below 10 um is of the order of the normal roughness of a rail head in
+#: service: fitted smaller, it is not reported as corrugation.
+CORRUGATION_MIN_AMPLITUDE_MM = 0.01
 
 
 def _residual(fitter):
@@ -164,6 +167,8 @@ def fit_corrugation(fitter, structure=None):
         trials[lam] = solve(lam)
     lam = min(trials, key=lambda k: trials[k][0])
     _, a, b = trials[lam]
+    if np.hypot(a, b) < CORRUGATION_MIN_AMPLITUDE_MM:
+        return None     # the normal roughness of a rail head, not corrugation
     model = replace(st.model, corrugation=(lam, float(a), float(b)))
     pred = fitter.full(model)
     amp = float(np.hypot(a, b))

@@ -102,10 +102,18 @@ def min_load_factor(vehicle) -> float:
 
 # --------------------------------------------------------------------------- kinematics and vehicle
 
+#: The constant-speed alignment resolves the speed to about 1 % (fixed-offset passage fits on six
+#: healthy generated tracks: 0.04-0.9 % from the true speed); a smaller change over the passage is
+#: not reported as a speed change.
+SPEED_MIN_CHANGE = 0.01
+
+
 def fit_speed_change(fitter, structure=None):
     p, st = fitter.problem, fitter.state
-    # start from the model-free fit of the passage times (exact kinematics, no track model)
-    start = (p.kin.A, p.kin.B, p.kin.C) if structure is None else st.model.kin
+    # start from the model-free fit of the passage times (exact kinematics, no track model), and from
+    # the current alignment with the model-free acceleration added
+    starts = ([(p.kin.A, p.kin.B, p.kin.C), (st.model.kin[0], st.model.kin[1], p.kin.C)] if structure is None
+              else [st.model.kin])
     t_mid = float(np.mean(p.t_s))
 
     def kin_of(x):
@@ -114,18 +122,18 @@ def fit_speed_change(fitter, structure=None):
 
     def res(x):
         return weighted_residuals(fitter, fitter.surrogate(replace(st.model, kin=kin_of(x))))
-    A, B, C = start
-    x0 = [A + B * t_mid + C * t_mid**2, B + 2 * C * t_mid, C]
-    sol = least_squares(res, x0, x_scale=[0.01, 0.01 * abs(x0[1]), 0.05], diff_step=[1e-6, 1e-6, 1e-3],
-                        bounds=([-np.inf, -np.inf, -1.5], [np.inf, np.inf, 1.5]), max_nfev=40)
     best = None
-    for x in (x0, sol.x):
-        m = replace(st.model, kin=kin_of(x))
-        pr_ = fitter.surrogate(m)
-        o = fitter.objective(pr_)
-        if best is None or o < best[0]:
-            best = (o, m, pr_)
-    _, model, pred = best
+    for A, B, C in starts:
+        x0 = [A + B * t_mid + C * t_mid**2, B + 2 * C * t_mid, C]
+        sol = least_squares(res, x0, x_scale=[0.01, 0.01 * abs(x0[1]), 0.05], diff_step=[1e-6, 1e-6, 1e-3],
+                            bounds=([-np.inf, -np.inf, -1.5], [np.inf, np.inf, 1.5]), max_nfev=40)
+        for x in (x0, sol.x):
+            m = replace(st.model, kin=kin_of(x))
+            pr_ = fitter.surrogate(m)
+            o = fitter.objective(pr_)
+            if best is None or o < best[0]:
+                best = (o, m, pr_, sol)
+    _, model, pred, sol = best
     kin = model.kin
     acc = 2 * kin[2] * p.sign
     t_first = p.passages.times_s[0][0] if len(p.passages.times_s[0]) else p.t_s[0]
@@ -138,6 +146,8 @@ def fit_speed_change(fitter, structure=None):
         sa = 2 * np.sqrt(max(cov[2, 2], 0.0)) * 1.96
     except np.linalg.LinAlgError:
         sa = float("nan")
+    if abs(v1 - v0) < SPEED_MIN_CHANGE * max(v0, v1):
+        return None     # within what the alignment resolves: a constant speed
     params = {"v_start_kmh": round(v0 * 3.6, 2), "v_end_kmh": round(v1 * 3.6, 2), "acceleration_ms2": round(acc, 3)}
     return Candidate("speed_change", "speed_change", params, model, fitter.objective(pred), pred, 1,
                      intervals={"acceleration_ms2": [round(acc - sa, 3), round(acc + sa, 3)]},
@@ -146,6 +156,13 @@ def fit_speed_change(fitter, structure=None):
 
 LAYOUT_MIN_DEVIATION_M = 0.1
 LAYOUT_MIN_CHANGE = 0.05      # vehicle drawings are exact: a fitted change below 5 % is model error
+#: Passage times scale with axle offsets / speed: a layout that is the believed one times a common
+#: factor s is a speed error of the same size.  The speed is known to PRIOR["speed"] = 3 % (select.py),
+#: so a pure scale counts only beyond three times that.
+LAYOUT_MIN_SCALE = 0.09
+#: A global pad factor within exp(+-0.2) = 0.82-1.22 is inside the pads' normal scatter (+-25 %
+#: sleeper to sleeper, global prior 15 %): not a finding.
+PAD_MIN_LOG_CHANGE = 0.2
 PATTERN_MIN_DEVIATION = 0.02
 
 
@@ -208,8 +225,12 @@ def fit_vehicle_layout(fitter, structure=None):
         if best is None or obj < best[0]:
             best = (obj, model, pred, sol.x)
     obj, model, pred, x = best
-    if max(abs(x[0] / veh.axle_spacing_m - 1), abs(x[1] / veh.bogie_centres_m - 1)) < LAYOUT_MIN_CHANGE:
+    r1, r2 = x[0] / veh.axle_spacing_m, x[1] / veh.bogie_centres_m
+    if max(abs(r1 - 1), abs(r2 - 1)) < LAYOUT_MIN_CHANGE:
         return None     # the believed vehicle, up to the model's own error: not a different vehicle
+    scale, shape = np.sqrt(r1 * r2), r1 / r2
+    if abs(shape - 1) < LAYOUT_MIN_CHANGE and abs(np.log(scale)) < LAYOUT_MIN_SCALE:
+        return None     # the believed layout scaled by a few per cent: a speed error, not another vehicle
     params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
                         f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",
               "axle_spacing_m": round(float(x[0]), 3), "bogie_centres_m": round(float(x[1]), 3)}
@@ -320,6 +341,8 @@ def fit_pad(fitter, structure=None):
     f = lambda lf: fitter.sur_obj(make(lf))  # noqa: E731
     lo, hi = np.log(0.15), np.log(6.0)
     x, fx = minimise_1d(f, lo, hi, 0.005)
+    if abs(x) < PAD_MIN_LOG_CHANGE:
+        return None     # within the pads' normal scatter
     a, b = interval_1d(f, x, fx, lo, hi)
     model = make(x)
     pred = fitter.surrogate(model)
