@@ -191,3 +191,22 @@ def test_a_channel_the_model_cannot_reproduce_is_left_out_of_the_support_evidenc
     masked, kept = select.restrict_to_adequate(scorer, problem, state.full)
     assert kept.tolist() == [True, True, False]
     assert masked.n_eff_total == pytest.approx(scorer.n_eff[:2].sum(), rel=1e-12)
+
+
+def test_kinematics_time_the_axles_with_deflection_bumps_not_acceleration_peaks():
+    """An acceleration envelope also peaks at impacts (a closing ballast gap, noise) and can show
+    one peak per axle with the wrong peaks; the deflection bumps time the axles when present."""
+    offsets = np.array([0.0, 2.5, 17.0, 19.5])
+    xs = np.array([17.4, 19.2, 17.4])
+    v = 25.0
+    exact = [(x + offsets - 2.0) / v for x in xs[:2]]
+    wrong = np.array([-0.6, exact[0][1], exact[0][2], exact[0][3]])     # an impact long before axle 1
+    p = Passages(("rail_deflection_mm@17.40", "rail_deflection_mm@19.20", "rail_acceleration_ms2@17.40"),
+                 xs, (exact[0], exact[1], wrong))
+    k = fit_kinematics(p, offsets)
+    assert k.speed_at(0.0) == pytest.approx(v, rel=1e-9)       # exact data on the deflection channels
+    assert k.acceleration_ms2 == pytest.approx(0.0, abs=1e-9)
+    assert {row[0] for row in k.table} == {"rail_deflection_mm@17.40", "rail_deflection_mm@19.20"}
+    # with acceleration channels alone they are used
+    only = Passages(("rail_acceleration_ms2@17.40", "rail_acceleration_ms2@19.20"), xs[:2], tuple(exact))
+    assert fit_kinematics(only, offsets).speed_at(0.0) == pytest.approx(v, rel=1e-9)

@@ -110,6 +110,30 @@ def _assign(times, n_axles):
     return None
 
 
+#: Another channel's passages are taken when their intervals match a deflection channel's to
+#: within this share of its shortest interval.
+PATTERN_TOLERANCE = 0.25
+
+
+def _kinematic_channels(passages: Passages, n_axles: int) -> set:
+    """Channels whose passages time the axles.
+
+    A deflection bump is one smooth peak per axle; an acceleration envelope also peaks at
+    impacts (a closing ballast gap, a flat) and can show one peak per axle with the wrong
+    peaks.  So when a deflection channel has one bump per axle, the deflection channels with
+    one bump per axle are used, and another channel only if the intervals between its peaks
+    match theirs (same axles, same speed: the same pattern, shifted in time) to within
+    PATTERN_TOLERANCE of the shortest interval; without such a deflection channel, every
+    channel with one peak per axle."""
+    ok = [c for c, tt in enumerate(passages.times_s) if _assign(tt, n_axles) is not None]
+    defl = [c for c in ok if "deflection" in passages.channels[c].partition("@")[0]]
+    if not defl or n_axles < 2:
+        return set(ok)
+    ref = np.diff(passages.times_s[defl[0]])
+    tol = PATTERN_TOLERANCE * float(np.min(np.abs(ref)))
+    return set(defl) | {c for c in ok if np.max(np.abs(np.diff(passages.times_s[c]) - ref)) <= tol}
+
+
 def fit_kinematics(passages: Passages, believed_offsets_m, free_offsets: bool = False,
                    accelerate: bool = True) -> KinematicFit | None:
     """Least-squares x_1(t) (module docstring); None when too few passages match the axles."""
@@ -120,9 +144,10 @@ def fit_kinematics(passages: Passages, believed_offsets_m, free_offsets: bool = 
     if not t_all:
         return None
     t_mid = float(np.mean(np.concatenate(t_all)))
+    use = _kinematic_channels(passages, n)
     for c, tt in enumerate(passages.times_s):
         idx = _assign(tt, n)
-        if idx is None:
+        if idx is None or c not in use:
             continue
         for j, tj in zip(idx, tt):
             s = tj - t_mid
