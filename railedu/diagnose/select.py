@@ -45,12 +45,16 @@ FLOOR_REL = 0.01
 #: Calibrated on healthy simulated tracks (see the module docstring and docs/diagnosis.md).
 ACCEPT_DELTA_BIC = 45.0
 #: Hypotheses whose null distribution reaches higher (they can fit model-form error of
-#: another simulator, e.g. lines of its mesh or beam theory) get their own threshold.
-ACCEPT_DELTA_BIC_BY_HYPOTHESIS = {"rail_corrugation": 400.0}
+#: another simulator, e.g. lines of its mesh or beam theory) get their own threshold in every
+#: round.  None at present: corrugation needed 400 while the generator's coarse mesh put lines
+#: into its recordings (up to 338 on healthy tracks); with the mesh refined no healthy track
+#: yields a corrugation candidate at all (docs/diagnosis.md).
+ACCEPT_DELTA_BIC_BY_HYPOTHESIS: dict = {}
 #: First-round thresholds of hypotheses whose null Delta BIC stayed far below the common one on
-#: the calibration tracks (seeds 900-919: largest -9 soft spot, -6 unsupported sleeper, -2 speed
-#: change, -8 vehicle layout; pad 37 and axle load 11 keep the common 45).  20 is more than 20
-#: above every one of them (Delta BIC 10 is already "very strong" evidence).
+#: the calibration tracks (seeds 900-919: largest -9 soft spot, -7 unsupported sleeper; speed
+#: change, vehicle layout and corrugation no candidate at all; pad 39 and axle load 12 keep the
+#: common 45).  20 is more than 20 above every one of them (Delta BIC 10 is already "very strong"
+#: evidence).
 ACCEPT_DELTA_BIC_ROUND_ONE = {"soft_spot": 20.0, "unsupported_sleeper": 20.0, "speed_change": 20.0,
                               "vehicle_layout": 20.0}
 SCATTER_REACH_M = 3.0

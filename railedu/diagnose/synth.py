@@ -4,7 +4,14 @@ The diagnosis fits railedu's standard model (Euler-Bernoulli rail, two elements 
 uniform supports).  The generator makes the "real" track differ from it the way real
 tracks do, whether or not an effect is concealed:
 
-* rail: shear-deformable (Timoshenko) with four elements per bay and Rayleigh damping;
+* rail: shear-deformable (Timoshenko) with 32 elements per bay and Rayleigh damping.  A wheel
+  passing element after element excites the rail at v / h; with 32 elements per 0.6 m bay that
+  is above 1 kHz at every drawn speed, above the analysis band.  (With four elements per bay it
+  was 130-230 Hz and dominated the rail and sleeper accelerations of the recordings: an artefact
+  of the generator's mesh, not track physics.)  Measured against 64 elements per bay: sleeper
+  accelerations below 600 Hz within 5 %, deflections within 0.1 %; rail accelerations under a
+  point load on a shear beam do not converge with the mesh (the shear cusp of the load), within
+  3-27 % below 150 Hz and 38-195 % below 600 Hz (70 and 120 km/h);
 * supports: every sleeper's ballast and subgrade stiffness times a lognormal factor
   (sigma 0.15, "support scatters by ~15 %"), every pad times a factor within +-25 %,
   the pad and ballast dashpots times 0.7 to 1.4;
@@ -40,6 +47,8 @@ SUPPORT_SCATTER_SIGMA = 0.15
 PAD_SCATTER_HALF_RANGE = 0.25
 LOAD_SCATTER_SIGMA = 0.03
 SPEED_SCATTER_HALF_RANGE = 0.05
+#: The generator's mesh (see the module docstring); the diagnosis fits two per bay.
+GENERATOR_ELEMENTS_PER_BAY = 32
 
 
 @dataclass(frozen=True)
@@ -171,7 +180,7 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
     support = np.exp(SUPPORT_SCATTER_SIGMA * rng.standard_normal(n))
     pads = 1 + rng.uniform(-PAD_SCATTER_HALF_RANGE, PAD_SCATTER_HALF_RANGE, n)
     r = nominal_track.rail
-    track = replace(nominal_track, beam="timoshenko", elements_per_bay=4,
+    track = replace(nominal_track, beam="timoshenko", elements_per_bay=GENERATOR_ELEMENTS_PER_BAY,
                     rail=replace(r, damping_alpha_per_s=float(rng.uniform(0.0, 5.0)),
                                  damping_beta_s=float(rng.uniform(0.0, 2e-6))),
                     pad=replace(nominal_track.pad, c_Ns_per_m=nominal_track.pad.c_Ns_per_m * rng.uniform(0.7, 1.4)),
