@@ -184,7 +184,8 @@ def table(results) -> str:
     perrs = [v for r in results for v in r["param_errors"].values() if np.isfinite(v)]
     rate("fitted parameters within 30 %", sum(v <= 0.3 for v in perrs), len(perrs), "all")
     m, lo, hi = boot_median([r["rms_reduction"] for r in effect_cases])
-    rows.append(f"| median RMS residual reduction, believed -> final model, effect cases | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
+    rows.append("| median RMS residual reduction, believed -> final model, effect cases | "
+                f"{100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
                 f"| >= 70 % |")
     for label, key, group in (("the same, null cases (the fitted scatter alone, no finding)", "rms_reduction", nulls),
                               ("the same, effect cases, deflection channels only", "rms_reduction_deflection",

@@ -124,6 +124,7 @@ def fit_speed_change(fitter, structure=None):
         return weighted_residuals(fitter, fitter.surrogate(replace(st.model, kin=kin_of(x))))
     best = None
     for A, B, C in starts:
+        C = float(np.clip(C, -1.5, 1.5))       # the bound below: |a| <= 3 m/s^2
         x0 = [A + B * t_mid + C * t_mid**2, B + 2 * C * t_mid, C]
         sol = least_squares(res, x0, x_scale=[0.01, 0.01 * abs(x0[1]), 0.05], diff_step=[1e-6, 1e-6, 1e-3],
                             bounds=([-np.inf, -np.inf, -1.5], [np.inf, np.inf, 1.5]), max_nfev=40)
@@ -160,6 +161,9 @@ LAYOUT_MIN_CHANGE = 0.05      # vehicle drawings are exact: a fitted change belo
 #: factor s is a speed error of the same size.  The speed is known to PRIOR["speed"] = 3 % (select.py),
 #: so a pure scale counts only beyond three times that.
 LAYOUT_MIN_SCALE = 0.09
+#: The shape of the layout (axle spacing over bogie centres) is timed at one sensor whatever the
+#: speed: intervals of 80-600 ms to about 1 ms, i.e. 1-1.5 %; a shape change beyond 3 % is measured.
+LAYOUT_MIN_SHAPE = 0.03
 #: A global pad factor within exp(+-0.2) = 0.82-1.22 is inside the pads' normal scatter (+-25 %
 #: sleeper to sleeper, global prior 15 %): not a finding.
 PAD_MIN_LOG_CHANGE = 0.2
@@ -229,7 +233,7 @@ def fit_vehicle_layout(fitter, structure=None):
     if max(abs(r1 - 1), abs(r2 - 1)) < LAYOUT_MIN_CHANGE:
         return None     # the believed vehicle, up to the model's own error: not a different vehicle
     scale, shape = np.sqrt(r1 * r2), r1 / r2
-    if abs(shape - 1) < LAYOUT_MIN_CHANGE and abs(np.log(scale)) < LAYOUT_MIN_SCALE:
+    if abs(shape - 1) < LAYOUT_MIN_SHAPE and abs(np.log(scale)) < LAYOUT_MIN_SCALE:
         return None     # the believed layout scaled by a few per cent: a speed error, not another vehicle
     params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
                         f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",

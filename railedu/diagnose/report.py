@@ -9,8 +9,9 @@ removed); ``final_rms``: the final model, findings added and its discrepancy ter
 track's sleeper-to-sleeper scatter, load and level, timing, offsets) fitted;
 ``scatter_only_rms``: the believed model with only those terms fitted, i.e. what the normal
 scatter of a real track explains without any finding.  A finding's own ``rms_reduction``
-compares the fitted models just before and after it was added.  ``Report.summary()`` is the plain-word text; ``Report.plot(path)`` draws
-every channel before and after, and the residual by axle and sensor.
+compares the fitted models just before and after it was added.  ``Report.summary()`` is the
+plain-word text; ``Report.plot(path)`` draws every channel before and after, and the residual by
+axle and sensor.
 """
 from __future__ import annotations
 
