@@ -129,20 +129,11 @@ def run_case(args):
             "hit": all(t in found for t in truth_names), "n_hit": sum(t in found for t in truth_names),
             "extra": [f for f in found if f not in truth_names], "rms_reduction": 1 - rep.relative_final_rms,
             "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
-            "rms_reduction_scatter_only": 1 - _relative(rep, rep.scatter_only_rms),
-            "rms_reduction_by_findings": 1 - _relative(rep, rep.final_rms, rep.scatter_only_rms),
+            "rms_reduction_scatter_only": 1 - rep.relative_rms_of(after=rep.scatter_only_rms),
+            "rms_reduction_by_findings": 1 - rep.relative_rms_of(before=rep.scatter_only_rms),
             "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
             "channels": list(case.recording.channels)}
-
-
-def _relative(rep, after, before=None):
-    """RMS after / before over all channels, each relative to its signal (as the report's)."""
-    before = rep.baseline_rms if before is None else before
-    sig = {k: float(np.sqrt(np.mean(np.square(rep.recorded[i])))) for i, k in enumerate(rep.channels)}
-    b = sum((before[k] / sig[k]) ** 2 for k in rep.channels if sig[k] > 0)
-    a = sum((after[k] / sig[k]) ** 2 for k in rep.channels if sig[k] > 0)
-    return float(np.sqrt(a / b)) if b > 0 else 1.0
 
 
 def wilson(k, n, z=1.96):

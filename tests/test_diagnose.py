@@ -52,6 +52,7 @@ def test_healthy_track_with_scatter_gives_no_finding():
     assert "No finding" in rep.summary()
     # with nothing found, the final model is the believed one with the track's scatter fitted
     assert rep.final_rms == rep.scatter_only_rms
+    assert rep.relative_rms_of(before=rep.scatter_only_rms) == 1.0     # the findings' own share: nothing
 
 
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():

@@ -146,14 +146,18 @@ class Report:
         RMS (so the channel with the largest mismatch counts most, whatever its unit)."""
         return self.relative_rms_of()
 
-    def relative_rms_of(self, quantity_suffix: str = "") -> float:
+    def relative_rms_of(self, quantity_suffix: str = "", after: dict | None = None,
+                        before: dict | None = None) -> float:
         """As ``relative_final_rms``, over the channels whose quantity ends with ``quantity_suffix``
-        (e.g. "deflection_mm"; "" for all); 1.0 when there is none."""
+        (e.g. "deflection_mm"; "" for all); ``after`` / ``before``: other per-channel RMS dicts
+        (default final_rms / baseline_rms).  1.0 when there is no such channel."""
+        after = self.final_rms if after is None else after
+        before = self.baseline_rms if before is None else before
         chans = [k for k in self.channels if k.partition("@")[0].endswith(quantity_suffix)]
         sig = {k: float(np.sqrt(np.mean(np.square(self.recorded[self.channels.index(k)])))) for k in chans}
-        before = sum((self.baseline_rms[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
-        after = sum((self.final_rms[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
-        return float(np.sqrt(after / before)) if before > 0 else 1.0
+        b = sum((before[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
+        a = sum((after[k] / sig[k]) ** 2 for k in chans if sig[k] > 0)
+        return float(np.sqrt(a / b)) if b > 0 else 1.0
 
     def plot(self, path=None):
         from railedu.diagnose.plots import plot_report
