@@ -216,7 +216,7 @@ def _threshold(key, threshold, round_=0):
     of healthy tracks (a hypothesis whose null Delta BIC never comes near the common threshold
     need not wait for it); later rounds, whose null distribution (the residual of an accepted
     effect) was not calibrated, use the common threshold.  An explicit ``threshold`` other than
-    the default overrides all but corrugation's own."""
+    the default overrides every per-hypothesis one."""
     if threshold != ACCEPT_DELTA_BIC:
         return threshold
     if key in ACCEPT_DELTA_BIC_BY_HYPOTHESIS:
