@@ -129,7 +129,6 @@ def run_case(args):
             "hit": all(t in found for t in truth_names), "n_hit": sum(t in found for t in truth_names),
             "extra": [f for f in found if f not in truth_names], "rms_reduction": 1 - rep.relative_final_rms,
             "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
-            "rms_reduction_scatter_only": 1 - rep.relative_rms_of(after=rep.scatter_only_rms),
             "rms_reduction_by_findings": 1 - rep.relative_rms_of(before=rep.scatter_only_rms),
             "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],

@@ -111,7 +111,9 @@ def _assign(times, n_axles):
 
 
 #: Another channel's passages are taken when their intervals match a deflection channel's to
-#: within this share of its shortest interval.
+#: within this share of its shortest interval: peaks of different quantities differ by about a
+#: tenth of an axle interval (a sleeper-acceleration envelope against a rail-deflection bump: 8 ms
+#: in 83 ms), while a spurious or swapped peak moves an interval by a whole one.
 PATTERN_TOLERANCE = 0.25
 
 

@@ -26,8 +26,7 @@ from railedu.diagnose import crossval, dynamic, hypotheses as H
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
-from railedu.diagnose.select import (ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_BY_HYPOTHESIS, ACCEPT_DELTA_BIC_ROUND_ONE,
-                                     build_scorer, restrict_to_adequate)
+from railedu.diagnose.select import ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_ROUND_ONE, build_scorer, restrict_to_adequate
 from railedu.vehicle import vehicle_model
 
 MAX_FINDINGS = 3
@@ -219,18 +218,16 @@ def _threshold(key, threshold, round_=0):
     the default overrides every per-hypothesis one."""
     if threshold != ACCEPT_DELTA_BIC:
         return threshold
-    if key in ACCEPT_DELTA_BIC_BY_HYPOTHESIS:
-        return ACCEPT_DELTA_BIC_BY_HYPOTHESIS[key]
     return ACCEPT_DELTA_BIC_ROUND_ONE.get(key, threshold) if round_ == 0 else threshold
 
 
-def _fitters(problem, scorers, state):
-    """One Fitter per scorer ({"all": ..., "quasi": ...}), each with the state's -2 log L under it."""
-    out = {}
-    for key, sc in scorers.items():
-        same = [k for k in out if out[k].scorer is sc]
-        out[key] = out[same[0]] if same else Fitter(problem, sc, replace(state, obj=sc.objective(problem, state.full)))
-    return out
+def _fitters(problem, scorer, quasi_scorer, state):
+    """{"all": Fitter, "quasi": Fitter} with the state's -2 log L under each scorer (one Fitter
+    when no channel was set aside)."""
+    def make(sc):
+        return Fitter(problem, sc, replace(state, obj=sc.objective(problem, state.full)))
+    every = make(scorer)
+    return {"all": every, "quasi": every if quasi_scorer is scorer else make(quasi_scorer)}
 
 
 def _fitter_for(hyp, fitters):
@@ -252,7 +249,7 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
     n_full = 3
     quasi_scorer, kept = restrict_to_adequate(scorer, problem, state.full)
     for round_ in range(max_findings):
-        fitters = _fitters(problem, {"all": scorer, "quasi": quasi_scorer}, state)
+        fitters = _fitters(problem, scorer, quasi_scorer, state)
         taken = {a[1].key for a in accepted}
         found = None
         tried = []
@@ -291,7 +288,7 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                 break
             if found:
                 break
-        n_full += sum(f.n_full for f in {id(f): f for f in fitters.values()}.values())
+        n_full += sum(f.n_full for f in set(fitters.values()))
         if not found:
             break
         hyp, c, dbic, before = found
@@ -310,8 +307,7 @@ def round_one_statistics(recording, scenario, n_confirm: int = 3) -> dict:
     simulated with the solver: the statistic whose null distribution calibrates the threshold."""
     problem = build_problem(recording, scenario)
     scorer, state = baseline(problem)
-    fitters = _fitters(problem, {"all": scorer, "quasi": restrict_to_adequate(scorer, problem, state.full)[0]},
-                       state)
+    fitters = _fitters(problem, scorer, restrict_to_adequate(scorer, problem, state.full)[0], state)
     cands = []
     for hyp in CATALOGUE:
         f = _fitter_for(hyp, fitters)

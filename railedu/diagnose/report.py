@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railedu.diagnose.localise import localise
+from railedu.diagnose.select import with_discrepancy
 from railedu.diagnose.sensors import ChannelCheck
 from railedu.vehicle import vehicle_model
 
@@ -164,17 +165,6 @@ class Report:
         return plot_report(self, path)
 
 
-def fitted(problem, scorer, prediction) -> np.ndarray:
-    """The prediction with its discrepancy terms fitted (support and pad scatter, load and level,
-    time shift, speed scale, offset and drift per channel; railedu.diagnose.select), at the
-    usable samples; elsewhere the prediction itself.  (n_c, n_w)."""
-    _, delta, _, _ = scorer.evaluate(problem, prediction)
-    out = np.array(prediction, float)
-    for c in range(problem.n_channels):
-        out[c][scorer.usable[c]] += scorer.J[c] @ delta
-    return out
-
-
 def _rms(problem, pred):
     out = {}
     for c, name in enumerate(problem.channels):
@@ -245,7 +235,8 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                                     "value just inside it", _explain("sensor_clipping", params)))
     prev = base.full
     for hyp, cand, dbic, before in accepted:
-        red = _rel(problem, fitted(problem, scorer, before.full), fitted(problem, scorer, cand.prediction))
+        red = _rel(problem, with_discrepancy(scorer, problem, before.full),
+                   with_discrepancy(scorer, problem, cand.prediction))
         notes = "; ".join(cand.notes)
         ev = (f"Delta BIC = {dbic:.0f} (threshold {threshold:.0f}, effective samples {scorer.n_eff_total:.0f}); "
               f"relative RMS residual down by {100 * red:.0f} %" + (f"; {notes}" if notes else ""))
@@ -270,11 +261,11 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
     loc["model_form_channels"] = list(model_form_channels)
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
-    after = fitted(problem, scorer, final.full)
+    after = with_discrepancy(scorer, problem, final.full)
     return Report(_rms(problem, base.full), _rms(problem, after), tuple(findings), alignment,
                   tuple(problem.checks), loc, tuple(ambiguities), tuple(log), threshold, wall_s,
                   problem.t_s, problem.y, base.full, after, problem.channels,
-                  scatter_only_rms=_rms(problem, fitted(problem, scorer, base.full)))
+                  scatter_only_rms=_rms(problem, with_discrepancy(scorer, problem, base.full)))
 
 
 def Recording_x(name):  # noqa: N802

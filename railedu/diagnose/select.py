@@ -44,12 +44,6 @@ PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0
 FLOOR_REL = 0.01
 #: Calibrated on healthy simulated tracks (see the module docstring and docs/diagnosis.md).
 ACCEPT_DELTA_BIC = 45.0
-#: Hypotheses whose null distribution reaches higher (they can fit model-form error of
-#: another simulator, e.g. lines of its mesh or beam theory) get their own threshold in every
-#: round.  None at present: corrugation needed 400 while the generator's coarse mesh put lines
-#: into its recordings (up to 338 on healthy tracks); with the mesh refined no healthy track
-#: yields a corrugation candidate at all (docs/diagnosis.md).
-ACCEPT_DELTA_BIC_BY_HYPOTHESIS: dict = {}
 #: First-round thresholds of hypotheses whose null Delta BIC stayed far below the common one on
 #: the calibration tracks (seeds 900-919: largest -9 soft spot, -7 unsupported sleeper; speed
 #: change, vehicle layout and corrugation no candidate at all; pad 39 and axle load 12 keep the
@@ -219,16 +213,26 @@ def build_scorer(problem, base_model, baseline_prediction, predict_qs) -> Scorer
     return replace(provisional, n_eff=np.array(n_eff))
 
 
+def with_discrepancy(scorer, problem, prediction) -> np.ndarray:
+    """The prediction with its discrepancy terms fitted, f + J delta (support and pad scatter,
+    load and level, time shift, speed scale, offset and drift per channel), at the usable
+    samples; elsewhere the prediction itself.  (n_c, n_w)."""
+    _, delta, _, _ = scorer.evaluate(problem, prediction)
+    out = np.array(prediction, float)
+    for c in range(problem.n_channels):
+        out[c][scorer.usable[c]] += scorer.J[c] @ delta
+    return out
+
+
 def relative_residuals(scorer, problem, prediction) -> np.ndarray:
     """Per channel: RMS of the residual left after the discrepancy terms are fitted, over the RMS of
     the recorded signal (n_c,).  Near 1: the model reproduces nothing of that channel."""
-    _, delta, _, _ = scorer.evaluate(problem, prediction)
+    fit = with_discrepancy(scorer, problem, prediction)
     out = []
     for c in range(problem.n_channels):
         u = scorer.usable[c]
         y = problem.y[c][u]
-        r = y - prediction[c][u] - scorer.J[c] @ delta
-        out.append(float(np.sqrt(np.mean(r**2)) / max(np.sqrt(np.mean(y**2)), 1e-300)))
+        out.append(float(np.sqrt(np.mean((y - fit[c][u]) ** 2)) / max(np.sqrt(np.mean(y**2)), 1e-300)))
     return np.array(out)
 
 

@@ -7,11 +7,12 @@ tracks do, whether or not an effect is concealed:
 * rail: shear-deformable (Timoshenko) with 32 elements per bay and Rayleigh damping.  A wheel
   passing element after element excites the rail at v / h; with 32 elements per 0.6 m bay that
   is at least 985 Hz at every drawn speed (66.5 km/h and up), above the analysis band.  (With
-  four elements per bay it was 130-230 Hz and dominated the rail and sleeper accelerations of the
+  four elements per bay it was 120-230 Hz and dominated the rail and sleeper accelerations of the
   recordings: an artefact of the generator's mesh, not track physics.)  Measured against 64
   elements per bay: sleeper accelerations below 600 Hz within 5 %, deflections within 0.1 %; rail
   accelerations under a point load on a shear beam do not converge with the mesh (the shear cusp
-  of the load): 3-27 % below 150 Hz and 38-195 % below 600 Hz (70 and 120 km/h);
+  of the load): 3-27 % below 150 Hz and 38-195 % below 600 Hz (70 and 120 km/h); the first two
+  and the 4-per-bay artefact are checked by tests/test_diagnose_generator.py;
 * supports: every sleeper's ballast and subgrade stiffness times a lognormal factor
   (sigma 0.15, "support scatters by ~15 %"), every pad times a factor within +-25 %,
   the pad and ballast dashpots times 0.7 to 1.4;
