@@ -40,7 +40,8 @@ from railedu.diagnose.align import lowpass
 
 #: Prior standard deviations of the discrepancy terms (log factors are natural logs).
 PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0.03, "offset": 1e3, "drift": 1e3,
-         "global_support": 0.15, "global_pad": 0.15, "global_load": 0.15}
+         "global_support": 0.15, "global_pad": 0.15, "global_load": 0.15,
+         "rail_shear": 1.0}
 FLOOR_REL = 0.01
 #: Calibrated on healthy simulated tracks (see the module docstring and docs/diagnosis.md).
 ACCEPT_DELTA_BIC = 45.0
@@ -161,6 +162,11 @@ def _columns(problem, base_model, predict_qs):
         cols.append(glob)
         labels.append(f"{kind} log-stiffness, all sleepers near the sensors")
         sig.append(PRIOR["global_" + kind])
+    if track.beam == "euler_bernoulli" and PRIOR["rail_shear"] > 0:
+        shear = replace(base_model, scenario=replace(base_model.scenario, track=replace(track, beam="timoshenko")))
+        cols.append(predict_qs(problem, shear) - q0)
+        labels.append("rail shear flexibility (Timoshenko minus Euler-Bernoulli)")
+        sig.append(PRIOR["rail_shear"])
     vm = vehicle_model(base_model.scenario.vehicle)
     il = quasistatic.influence_lines(track, problem.quantities, problem.x_m)
     from railedu.diagnose.problem import wheel_positions
