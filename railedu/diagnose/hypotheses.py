@@ -264,6 +264,10 @@ def fit_vehicle_load(fitter, structure=None):
 
 # --------------------------------------------------------------------------- supports
 
+#: The coarse grid on which every candidate sleeper's closing gap is first tried [mm].
+COARSE_GAPS_MM = (0.1, 0.25, 0.6)
+
+
 def fit_unsupported(fitter, structure=None):
     p, st = fitter.problem, fitter.state
     cands = [structure] if structure is not None else near_sleepers(p)
@@ -273,8 +277,13 @@ def fit_unsupported(fitter, structure=None):
         never.append((fitter.sur_obj(m), k))
     never.sort()
     best = (never[0][0], never[0][1], None)
+    # a gap that closes has another signature than a sleeper that hangs throughout: each sleeper is
+    # ranked by its best of a coarse gap grid as well, and the gap is refined on the three best
+    coarse = sorted((min([o] + [fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,
+                                                                             gap_mm=g))) for g in COARSE_GAPS_MM]), k)
+                    for o, k in never)
     from railedu.diagnose import quasistatic
-    for obj_k, k in never[:3]:
+    for obj_k, k in coarse[:3]:
         f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
                                                                    gap_mm=float(np.exp(lg)))))
         lg, fg = minimise_1d(f, np.log(0.02), np.log(3.0), 0.02)
