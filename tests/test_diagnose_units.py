@@ -119,18 +119,36 @@ def test_cross_validation_rewards_an_effect_that_predicts_and_not_one_fitted_to_
     rng, bumps, y, scorer, problem, folds = _cv_setup()
     base = np.zeros_like(y)
     sig = np.full(2, 0.5)
-    s_base = held_out_score(scorer, problem, base, folds, sig)
-    # the true effect: every held-out fold's residual drops from the bump (~0.3 RMS) to the noise (0.01)
-    s_true = held_out_score(scorer, problem, base, folds, sig, change=bumps)
-    assert s_base - s_true > 1000          # ~ n ln(0.3^2 / 0.01^2) = 800 * 2 * 6.8: far above any margin
+    s_base, levels = held_out_score(scorer, problem, base, folds, sig)
+    # the true effect: every held-out fold's residual drops from the bump (~0.3 RMS) to the noise (0.01);
+    # scored on the base model's scale the gain is n (1 - 0.01^2 / 0.3^2) ~ n = 1600 (chi^2 / n = 1 +- 0.05)
+    s_true, _ = held_out_score(scorer, problem, base, folds, sig, change=bumps, score_levels=levels)
+    assert s_base - s_true == pytest.approx(y.size, rel=0.1)
     # an "effect" fitted to the residual noise itself (a random pattern, least-squares amplitude on all
     # data): in-sample it pays a little; on held-out folds its refitted amplitude predicts nothing
     z = rng.standard_normal(y.shape)
     resid = y - bumps
     alpha = np.sum(z * resid) / np.sum(z * z)
-    s_ref = held_out_score(scorer, problem, bumps, folds, sig)
-    s_noise = held_out_score(scorer, problem, bumps, folds, sig, change=alpha * z)
+    s_ref, levels = held_out_score(scorer, problem, bumps, folds, sig)
+    s_noise, _ = held_out_score(scorer, problem, bumps, folds, sig, change=alpha * z, score_levels=levels)
     assert s_ref - s_noise < 0             # expected loss ~ one refitted parameter per fold (seeded draw)
+
+
+def test_cross_validation_does_not_charge_an_effect_for_what_neither_model_explains():
+    # a residual that neither model explains (a wheel flat's impacts under one axle) sits in one held-out
+    # fold; the true effect must still gain.  Scored on its own (smaller) training level the spike of
+    # amplitude 2 would cost it ~ 10 * 2^2 / 0.01^2 = 4e5, scored on the base model's level it costs
+    # both models the same and the gain stays ~ n = 1600 (as without the spike)
+    from railedu.diagnose.crossval import held_out_score
+    _, bumps, y, scorer, problem, folds = _cv_setup()
+    y = y.copy()
+    y[:, 350:355] += 2.0
+    problem.y = y
+    base = np.zeros_like(y)
+    sig = np.full(2, 0.5)
+    s_base, levels = held_out_score(scorer, problem, base, folds, sig)
+    s_true, _ = held_out_score(scorer, problem, base, folds, sig, change=bumps, score_levels=levels)
+    assert s_base - s_true > 0.5 * y.size
 
 
 def test_leave_one_channel_out_uses_the_reference_level_for_the_held_out_channel():
@@ -141,7 +159,7 @@ def test_leave_one_channel_out_uses_the_reference_level_for_the_held_out_channel
     assert len(folds) == 2 and all(f.sum() == y.shape[1] for f in folds)
     # the held-out channel has no training samples: with sigma_ref = 0.01 (its true noise) the score of
     # the true model is close to n (1 per sample) + n ln(sigma^2)
-    s = held_out_score(scorer, problem, bumps, folds, np.full(2, 0.01))
+    s, _ = held_out_score(scorer, problem, bumps, folds, np.full(2, 0.01))
     n = y.size
     assert s == pytest.approx(n + n * np.log(1e-4), rel=0.01)   # chi^2 / n = 1 +- 0.05 for n = 1600
 

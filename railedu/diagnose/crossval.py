@@ -15,6 +15,10 @@ score is
 
 with delta_t (the discrepancy terms of the Scorer) and sigma_c,t (misfit levels) fitted on
 the training folds only; r = y - f is the residual of the model judged.  The candidate is
+scored with the *base model's* sigma_c,t: a candidate that fits the training folds better
+must not be charged for a residual of the held-out fold that neither model explains (a
+wheel flat's impacts under the one held-out axle would otherwise weigh against every
+support candidate, because its smaller training sigma scales that residual up).  The candidate is
 the base model plus its change d = f_cand - f_base times an amplitude alpha that is
 *refitted on the training folds* (one more column of J, alpha ~ N(0, ``AMPLITUDE_PRIOR_SD``^2)),
 so nothing the held-out fold says about the effect reaches its own prediction.  The
@@ -69,13 +73,14 @@ def channel_folds(problem) -> list:
     return out
 
 
-def held_out_score(scorer, problem, prediction, folds, sigma_ref, change=None) -> float:
-    """Sum over folds of the held-out score S (see the module docstring).
+def held_out_score(scorer, problem, prediction, folds, sigma_ref, change=None, score_levels=None):
+    """(Sum over folds of the held-out score S, the misfit levels the folds were scored with).
 
     prediction (n_c, n_w): the model judged (the base); sigma_ref (n_c,): the misfit level of a channel
     that is held out as a whole (no training samples of its own: the base model's level on
     all data, the same for base and candidate); change (n_c, n_w) or None: f_cand - f_base,
-    whose amplitude is fitted on the training folds of each split.
+    whose amplitude is fitted on the training folds of each split; score_levels: the sigma_c,t^2 per
+    fold to score with (the base model's, so that base and candidate are scored on one scale).
     """
     n_c = problem.n_channels
     u = scorer.usable
@@ -86,8 +91,8 @@ def held_out_score(scorer, problem, prediction, folds, sigma_ref, change=None) -
         J = [np.column_stack([Jc, change[c][u[c]]]) for c, Jc in enumerate(J)]
         lam = np.append(lam, 1.0 / AMPLITUDE_PRIOR_SD**2)
     nu = scorer.n_eff / scorer.n_use
-    total = 0.0
-    for fold in folds:
+    total, levels = 0.0, []
+    for i, fold in enumerate(folds):
         held = [fold[c][u[c]] for c in range(n_c)]
         train = [~h for h in held]
         n_tr = np.array([t.sum() for t in train], float)
@@ -104,12 +109,15 @@ def held_out_score(scorer, problem, prediction, folds, sigma_ref, change=None) -
             rss = np.array([rr[c] - 2 * delta @ b[c] + delta @ G[c] @ delta for c in range(n_c)])
             sig2 = np.where(n_tr > 0, np.maximum(np.maximum(rss, 0.0) / np.maximum(n_tr, 1.0), scorer.floor**2),
                             sig2)
+        if score_levels is not None:
+            sig2 = score_levels[i]
+        levels.append(sig2)
         for c in range(n_c):
             if not held[c].any():
                 continue
             e = r[c][held[c]] - J[c][held[c]] @ delta
             total += nu[c] * (e @ e) / sig2[c] + nu[c] * held[c].sum() * np.log(sig2[c])
-    return float(total)
+    return float(total), levels
 
 
 def cv_gains(scorer, problem, base_prediction, cand_prediction, model) -> dict:
@@ -125,6 +133,8 @@ def cv_gains(scorer, problem, base_prediction, cand_prediction, model) -> dict:
         if len(folds) < 2 or shares.max() > ONE_FOLD_SHARE:
             out[name] = None
             continue
-        out[name] = (held_out_score(scorer, problem, base_prediction, folds, sigma_ref)
-                     - held_out_score(scorer, problem, base_prediction, folds, sigma_ref, change=change))
+        base, levels = held_out_score(scorer, problem, base_prediction, folds, sigma_ref)
+        cand, _ = held_out_score(scorer, problem, base_prediction, folds, sigma_ref, change=change,
+                                 score_levels=levels)
+        out[name] = base - cand
     return out
