@@ -127,7 +127,9 @@ def confirm(problem, scorer, hyp, cand, fitter):
         return cand
     full = fitter.full(cand.model)
     first = replace(cand, prediction=full, obj=scorer.objective(problem, full), confirmed=True)
-    f2 = Fitter(problem, scorer, State(cand.model, full, predict_qs(problem, cand.model), first.obj))
+    # the defect correction's reference is the simulated candidate, but the hypothesis is fitted
+    # again on the model it extends (the candidate's model would get the effect twice)
+    f2 = Fitter(problem, scorer, State(fitter.state.model, full, predict_qs(problem, cand.model), first.obj))
     again = hyp.fit(f2, structure=cand.structure)
     if again is None:
         return first
