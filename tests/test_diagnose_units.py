@@ -228,3 +228,85 @@ def test_kinematics_time_the_axles_with_deflection_bumps_not_acceleration_peaks(
     # with acceleration channels alone they are used
     only = Passages(("rail_acceleration_ms2@17.40", "rail_acceleration_ms2@19.20"), xs[:2], tuple(exact))
     assert fit_kinematics(only, offsets).speed_at(0.0) == pytest.approx(v, rel=1e-9)
+
+
+def _recording_of(track, speed_kmh=110.0):
+    """Two rail deflection sensors, a wagon on ``track``, 3 um noise; and the believed scenario
+    (the preset track, Euler-Bernoulli rail)."""
+    from dataclasses import replace
+    from railedu.motion import Motion
+    from railedu.recording import add_noise, band_limit, resample
+    from railedu.scenario import Scenario, Sensor, SolverSettings
+    from railedu.solver import simulate
+    sensors_ = (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6))
+    believed = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
+                        motion=Motion(speed_kmh=speed_kmh, start_x_m=2.0), sensors=sensors_,
+                        solver=SolverSettings(dt_s=1e-4, t_end_s=1.4), name="believed")
+    rec = resample(band_limit(simulate(replace(believed, track=track)).to_recording(), 800.0), 1 / 2000.0)
+    return add_noise(rec, {c: 0.003 for c in rec.channels}, seed=3), believed
+
+
+def test_the_shear_discrepancy_term_is_one_timoshenko_rail():
+    """Recorded on a Timoshenko rail, fitted with the believed Euler-Bernoulli one: the rail-shear
+    column (Timoshenko minus Euler-Bernoulli, quasi-static) takes the whole difference with a
+    coefficient of 1, and the deflection level term stays at 0."""
+    from dataclasses import replace
+    from railedu.diagnose import engine
+    from railedu.diagnose.problem import build_problem
+    rec, believed = _recording_of(replace(presets.zakeri2020_track(), beam="timoshenko"))
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    _, delta, sigma, _ = scorer.evaluate(problem, state.full)
+    coef = dict(zip(scorer.labels, delta))
+    shear = next(v for k, v in coef.items() if k.startswith("rail shear"))
+    # first order in the shear compliance and quasi-static: the dynamic part of the difference at
+    # 110 km/h and the linearisation leave a few per cent (measured 1.06)
+    assert shear == pytest.approx(1.0, abs=0.15)
+    assert abs(coef["log-load, all axles (model deflection level)"]) < 0.02
+    assert sigma.max() < 0.003 * 2.5     # noise 3 um; what is left of the beam theory stays below it
+
+
+def test_the_refinement_fits_the_effect_once_not_on_top_of_the_candidate():
+    """A soft spot found on the surrogate is simulated and refined: the refined model carries one
+    soft spot, and its factor comes nearer the true one (the first fit on the surrogate misses the
+    dynamic amplification of the soft support at 110 km/h)."""
+    from dataclasses import replace
+    from railedu.diagnose import engine
+    from railedu.diagnose.fit import Fitter
+    from railedu.diagnose.problem import build_problem
+    from railedu.track import Defect
+    true = replace(presets.zakeri2020_track(),
+                   defects=(Defect("soft_spot", from_sleeper=29, to_sleeper=31, stiffness_factor=0.4),))
+    rec, believed = _recording_of(true)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    fitter = Fitter(problem, scorer, state)
+    hyp = next(h for h in engine.CATALOGUE if h.key == "soft_spot")
+    first = hyp.fit(fitter)
+    refined = engine.confirm(problem, scorer, hyp, first, fitter)
+    assert [d.kind for d in refined.model.scenario.track.defects] == ["soft_spot"]
+    f = refined.parameters["stiffness_factor"]
+    # the span found (30-31 of 29-31: the sensors at sleepers 30 and 32 see the end sleeper little)
+    # is made up by the factor: 10 % (measured 0.418; the surrogate alone 0.515)
+    assert f == pytest.approx(0.4, rel=0.1)
+    assert abs(f - 0.4) < abs(first.parameters["stiffness_factor"] - 0.4)
+
+
+@pytest.mark.parametrize("sleeper, gap_mm", [(31, 0.25), (32, 0.2)])
+def test_a_ballast_gap_that_closes_is_found_where_it_is(sleeper, gap_mm):
+    """A gap that closes under the axles has its own signature; ranked only as a sleeper that hangs
+    throughout, the search went to sleepers 27 and 33 with gaps of 0.03-0.1 mm (measured before the
+    coarse gap grid).  Noise 3 um on ~1 mm: the gap to 5 %."""
+    from dataclasses import replace
+    from railedu.diagnose import engine, hypotheses as H
+    from railedu.diagnose.fit import Fitter
+    from railedu.diagnose.problem import build_problem
+    from railedu.track import Defect
+    true = replace(presets.zakeri2020_track(),
+                   defects=(Defect("unsupported_sleeper", sleeper=sleeper, gap_mm=gap_mm),))
+    rec, believed = _recording_of(true)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    c = H.fit_unsupported(Fitter(problem, scorer, state))
+    assert c.parameters["sleeper"] == sleeper
+    assert c.parameters["gap_mm"] == pytest.approx(gap_mm, rel=0.05)
