@@ -36,7 +36,6 @@ from scipy.optimize import least_squares
 
 from railedu.track import Defect
 from railedu.vehicle import MovingLoad, MovingMass, QuarterCar, RailVehicle, vehicle_model
-from railedu.diagnose.align import lowpass
 from railedu.diagnose.fit import Candidate, interval_1d, minimise_1d
 from railedu.diagnose.problem import Model, wheel_positions
 
@@ -191,43 +190,72 @@ def layout_signature(problem, vehicle) -> bool:
     return False
 
 
+def _measured_layout(problem, veh, C: float):
+    """(axle spacing, bogie centres, A, B) from the free-offset fit of the passage times, its
+    x = A + B t + C t^2 taken at the model's C (matched in position and speed at the middle of
+    the passages); None with one sensor position or a pattern that is not two bogies."""
+    from railedu.diagnose.align import fit_kinematics
+    if len(set(np.round(problem.x_m, 3))) < 2:
+        return None
+    free = fit_kinematics(problem.passages, problem.sign * vehicle_model(veh).axle_offsets_m, free_offsets=True)
+    n = veh.axles_per_bogie
+    if free is None or len(free.offsets_m) != 2 * n or n < 2:
+        return None
+    o = np.abs(free.offsets_m)
+    spacing = float(np.mean(np.concatenate([np.diff(o[:n]), np.diff(o[n:])])))
+    centres = float(np.mean(o[n:]) - np.mean(o[:n]))
+    if not (0.8 < spacing < 5 and centres > (n - 1) * spacing):
+        return None
+    tm = float(np.mean(np.concatenate([t for t in problem.passages.times_s if len(t)])))
+    B = free.B + 2.0 * (free.C - C) * tm
+    A = free.A + free.B * tm + free.C * tm**2 - B * tm - C * tm**2
+    return spacing, centres, A, B
+
+
 def fit_vehicle_layout(fitter, structure=None):
+    """Axle spacing and bogie centres (and the train's position) fitted to the waveforms.
+
+    Kinematics before mechanics: with two sensor positions the passage times measure the axle
+    offsets and the speed without any track model, and the speed is then held at that value.
+    A layout scaled by s with the speed scaled by s times the passages at one sensor alike,
+    and the waveforms alone decide between them by the width of the bumps, which an unmodelled
+    support defect widens: vehicle_layout+unsupported_sleeper-707 fitted 1.61 / 11.74 m at
+    19.4 m/s for the true 2.04 / 14.51 m at 23.9 m/s (the passage times said 24.2 m/s), and
+    the slower train then absorbed the unsupported sleeper."""
     p, st = fitter.problem, fitter.state
     veh = st.model.scenario.vehicle
     if not isinstance(veh, RailVehicle) or (structure is None and not layout_signature(p, veh)):
         return None
     A, B, C = st.model.kin
-    starts = [(veh.axle_spacing_m, veh.bogie_centres_m)]
-    from railedu.diagnose.align import fit_kinematics
-    vm = vehicle_model(veh)
-    if structure is None and len(set(np.round(p.x_m, 3))) >= 2:
-        free = fit_kinematics(p.passages, p.sign * vm.axle_offsets_m, free_offsets=True)
-        if free is not None:
-            o = np.abs(free.offsets_m)
-            n = veh.axles_per_bogie
-            if len(o) == 2 * n and n >= 2:
-                spacing = float(np.mean(np.concatenate([np.diff(o[:n]), np.diff(o[n:])])))
-                centres = float(np.mean(o[n:]) - np.mean(o[:n]))
-                if 0.8 < spacing < 5 and centres > (n - 1) * spacing:
-                    starts.append((spacing, centres))
-    best = None
+    measured = _measured_layout(p, veh, C)
+    starts = [(veh.axle_spacing_m, veh.bogie_centres_m)] + ([measured[:2]] if measured else [])
 
     def make(x):
         v = replace(veh, axle_spacing_m=float(x[0]), bogie_centres_m=float(x[1]))
         return replace(st.model, scenario=replace(st.model.scenario, vehicle=v), kin=(x[2], x[3], C))
+    if measured is None:        # spacing, centres, A, B
+        def unpack(y):
+            return y
+        a0, scale, step, lo, hi = [A, B], [0.01, 0.01 * abs(B)], [1e-7, 1e-6], [-np.inf] * 2, [np.inf] * 2
+    else:                       # spacing, centres, A at the measured speed
+        def unpack(y):
+            return [y[0], y[1], y[2], measured[3]]
+        a0, scale, step, lo, hi = [measured[2]], [0.01], [1e-7], [-np.inf], [np.inf]
+
+    def res(y):
+        if y[1] <= (veh.axles_per_bogie - 1) * y[0] + 0.5:
+            return 1e3 * np.ones(sum(fitter.scorer.n_use.astype(int)))
+        return weighted_residuals(fitter, fitter.surrogate(make(unpack(y))))
+    best = None
     for s, c in starts:
-        def res(x):
-            if x[1] <= (veh.axles_per_bogie - 1) * x[0] + 0.5:
-                return 1e3 * np.ones(sum(fitter.scorer.n_use.astype(int)))
-            return weighted_residuals(fitter, fitter.surrogate(make(x)))
-        sol = least_squares(res, [s, c, A, B], x_scale=[0.05, 0.1, 0.01, 0.01 * abs(B)],
-                            diff_step=[1e-4, 1e-4, 1e-7, 1e-6],
-                            bounds=([1.0, 5.0, -np.inf, -np.inf], [4.0, 25.0, np.inf, np.inf]), max_nfev=40)
-        model = make(sol.x)
+        sol = least_squares(res, [s, c] + a0, x_scale=[0.05, 0.1] + scale, diff_step=[1e-4, 1e-4] + step,
+                            bounds=([1.0, 5.0] + lo, [4.0, 25.0] + hi), max_nfev=40)
+        x = np.asarray(unpack(sol.x), float)
+        model = make(x)
         pred = fitter.surrogate(model)
         obj = fitter.objective(pred)
         if best is None or obj < best[0]:
-            best = (obj, model, pred, sol.x)
+            best = (obj, model, pred, x)
     obj, model, pred, x = best
     r1, r2 = x[0] / veh.axle_spacing_m, x[1] / veh.bogie_centres_m
     if max(abs(r1 - 1), abs(r2 - 1)) < LAYOUT_MIN_CHANGE:
