@@ -9,6 +9,7 @@ recording and the believed scenario; the answer key is compared afterwards.
     python benchmarks/diagnose_benchmark.py                  # the table of docs/diagnosis.md
     python benchmarks/diagnose_benchmark.py --quick          # a few cases
     python benchmarks/diagnose_benchmark.py --calibrate 30   # null Delta BIC for the threshold
+    python benchmarks/diagnose_benchmark.py --calibrate-later 20   # Delta BIC of false later-round candidates
 
 Rates carry 95 % Wilson intervals; medians a bootstrap 95 % interval (seeded).
 """
@@ -34,6 +35,8 @@ PAIRS = (("unsupported_sleeper", "wheel_flat"), ("soft_spot", "speed_change"), (
          ("speed_change", "wheel_flat"), ("soft_spot", "rail_corrugation"), ("vehicle_layout", "unsupported_sleeper"))
 NULL_SEEDS = tuple(range(500, 520))
 CALIBRATION_SEEDS = tuple(range(900, 1000))
+#: Single-effect tracks for the later rounds' null distribution (not benchmark cases either).
+LATER_CALIBRATION_SEEDS = tuple(range(1100, 1200))
 LOCAL = ("unsupported_sleeper", "soft_spot")
 
 
@@ -109,6 +112,21 @@ def run_null_statistic(seed):
     best = max(confirmed, key=confirmed.get)
     return {"name": case.name, "found": [best], "max_delta_bic": confirmed[best], "stats": stats,
             "wall_s": time.perf_counter() - t}
+
+
+def run_later_statistic(seed):
+    """One single-effect track (effects in turn): Delta BIC of every candidate judged after the
+    first round that is not the concealed effect (the null of the later rounds)."""
+    effect = EFFECTS[seed % len(EFFECTS)]
+    r = run_case((seed, (effect,), None, 3))
+    false = [(e["hypothesis"], e["delta_bic"], e["accepted"]) for e in r["log"]
+             if e["round"] >= 2 and effect_name_of_hypothesis(e["hypothesis"]) not in r["truth"]]
+    return {"name": r["name"], "found": r["found"], "false_later": false, "wall_s": r["wall_s"],
+            "max_delta_bic": max((d for _, d, _ in false), default=float("-inf"))}
+
+
+def effect_name_of_hypothesis(key):
+    return {"vehicle_load": "vehicle_mismatch", "vehicle_layout": "vehicle_mismatch"}.get(key, key)
 
 
 def run_case(args):
@@ -201,12 +219,16 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--calibrate", type=int, default=0, help="run N null cases at threshold 0, print Delta BIC")
+    ap.add_argument("--calibrate-later", type=int, default=0,
+                    help="run N single-effect cases, print the Delta BIC of false later-round candidates")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--json", default=None, help="write the per-case results here")
     ap.add_argument("--markdown", default=None, help="write the table here")
     args = ap.parse_args(argv)
     if args.calibrate:
         jobs, fn = list(CALIBRATION_SEEDS[:args.calibrate]), run_null_statistic
+    elif args.calibrate_later:
+        jobs, fn = list(LATER_CALIBRATION_SEEDS[:args.calibrate_later]), run_later_statistic
     else:
         jobs, fn = [(s, e, None, 3) for s, e in cases(args.quick)], run_case
     t0 = time.perf_counter()
@@ -220,6 +242,14 @@ def main(argv=None):
         d = sorted(r["max_delta_bic"] for r in results)
         print("null round-1 largest Delta BIC (full solver), sorted:", [round(x, 1) for x in d])
         print("95th percentile:", np.percentile(d, 95))
+    elif args.calibrate_later:
+        by = {}
+        for r in results:
+            for key, d, _ in r["false_later"]:
+                by.setdefault(key, []).append(d)
+        print("false candidates after round 1, largest Delta BIC per hypothesis:",
+              {k: round(max(v), 1) for k, v in sorted(by.items())})
+        print("accepted false findings:", sum(a for r in results for _, _, a in r["false_later"]))
     else:
         text = table(results)
         print(text)
