@@ -23,6 +23,7 @@ quasi-static deflection (their low-frequency part only).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.sparse.linalg as spla
@@ -65,7 +66,16 @@ def _solve(K, rhs):
 
 
 def influence_lines(track, quantities, x_m) -> InfluenceLines:
-    """Influence lines of the sensors (quantity, x) on ``track`` (see the module docstring)."""
+    """Influence lines of the sensors (quantity, x) on ``track`` (see the module docstring).
+
+    The speed, layout and load hypotheses change the vehicle, not the track, so the same
+    influence lines serve hundreds of their trial models: the last few tracks are remembered
+    (the result is shared; treat it as read-only)."""
+    return _influence_lines(track, tuple(quantities), tuple(float(x) for x in x_m))
+
+
+@lru_cache(maxsize=16)
+def _influence_lines(track, quantities, x_m) -> InfluenceLines:
     tm = assemble_track(track)
     n = tm.n_dof
     E = np.column_stack([_sensor_vector(tm, q, x, n) for q, x in zip(quantities, x_m)])
