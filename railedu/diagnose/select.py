@@ -10,7 +10,10 @@ findings.  Their effect on the channels is linear to first order,
 with J (n_samples, n_delta) the sensitivities d y / d delta from the quasi-static surrogate
 (columns: each sleeper's support and pad log-stiffness near the sensors, their common
 mean (the believed track stiffness is itself known to about 15 %), each axle's
-log-load, a time shift, a speed scale, and a free offset and drift per channel), s the prior
+log-load, the model's deflection level, the rail's shear flexibility (the quasi-static
+Timoshenko minus Euler-Bernoulli prediction: a real rail shears, prior sd 1 from none to
+twice a Timoshenko rail's), a time shift, a speed scale, and a free offset and drift per
+channel), s the prior
 standard deviations in ``PRIOR``, sigma_c the misfit level of channel c (at least its
 noise and ``FLOOR_REL`` of its signal) and nu_c = n_eff_c / n_c the share of independent
 samples in its correlated residual.  For a candidate theta,
@@ -162,6 +165,8 @@ def _columns(problem, base_model, predict_qs):
         cols.append(glob)
         labels.append(f"{kind} log-stiffness, all sleepers near the sensors")
         sig.append(PRIOR["global_" + kind])
+    # a real rail shears: the believed Euler-Bernoulli rail misses the local extra deflection under
+    # each wheel (one column, coefficient 1 = a Timoshenko rail; tests/test_diagnose_units.py)
     if track.beam == "euler_bernoulli" and PRIOR["rail_shear"] > 0:
         shear = replace(base_model, scenario=replace(base_model.scenario, track=replace(track, beam="timoshenko")))
         cols.append(predict_qs(problem, shear) - q0)
@@ -179,7 +184,7 @@ def _columns(problem, base_model, predict_qs):
         cols.append(np.array([lowpass(yc, f, fs) for yc, f in zip(y, problem.cutoff_hz)]))
         labels.append(f"log-load, axle {j + 1}")
         sig.append(PRIOR["load"])
-    # the deflection level of the believed model as a whole (its beam theory, its load): one column
+    # the deflection level of the believed model as a whole (its load, the sensors' gain): one column
     cols.append(sum(cols[-vm.n_wheels:]))
     labels.append("log-load, all axles (model deflection level)")
     sig.append(PRIOR["global_load"])
