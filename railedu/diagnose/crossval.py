@@ -18,8 +18,8 @@ the training folds only; r = y - f is the residual of the model judged.  The can
 scored with the *base model's* sigma_c,t: a candidate that fits the training folds better
 must not be charged for a residual of the held-out fold that neither model explains (a
 wheel flat's impacts under the one held-out axle would otherwise weigh against every
-support candidate, because its smaller training sigma scales that residual up).  The candidate is
-the base model plus its change d = f_cand - f_base times an amplitude alpha that is
+support candidate, because its smaller training sigma scales that residual up).  The candidate
+itself is the base model plus its change d = f_cand - f_base times an amplitude alpha that is
 *refitted on the training folds* (one more column of J, alpha ~ N(0, ``AMPLITUDE_PRIOR_SD``^2)),
 so nothing the held-out fold says about the effect reaches its own prediction.  The
 effect's discrete structure (which sleeper, which wavelength) is that of the full fit.

@@ -70,12 +70,17 @@ def influence_lines(track, quantities, x_m) -> InfluenceLines:
 
     The speed, layout and load hypotheses change the vehicle, not the track, so the same
     influence lines serve hundreds of their trial models: the last few tracks are remembered
-    (the result is shared; treat it as read-only)."""
-    return _influence_lines(track, tuple(quantities), tuple(float(x) for x in x_m))
+    (the result is shared; treat it as read-only).  A track that cannot be hashed (a field
+    given as a list or an array) is solved every time."""
+    key = (tuple(quantities), tuple(float(x) for x in x_m))
+    try:
+        hash(track)
+    except TypeError:
+        return _solve_influence_lines(track, *key)
+    return _remembered(track, *key)
 
 
-@lru_cache(maxsize=16)
-def _influence_lines(track, quantities, x_m) -> InfluenceLines:
+def _solve_influence_lines(track, quantities, x_m) -> InfluenceLines:
     tm = assemble_track(track)
     n = tm.n_dof
     E = np.column_stack([_sensor_vector(tm, q, x, n) for q, x in zip(quantities, x_m)])
@@ -96,6 +101,9 @@ def _influence_lines(track, quantities, x_m) -> InfluenceLines:
     else:
         U = _solve(K, E)
     return InfluenceLines(tm, U, gap, tuple(quantities))
+
+
+_remembered = lru_cache(maxsize=16)(_solve_influence_lines)
 
 
 def _outer_sparse(e):
