@@ -117,16 +117,13 @@ def run_null_statistic(seed):
 def run_later_statistic(seed):
     """One single-effect track (effects in turn): Delta BIC of every candidate judged after the
     first round that is not the concealed effect (the null of the later rounds)."""
+    from railedu.diagnose.engine import CATALOGUE
+    reported_as = {h.key: h.effect for h in CATALOGUE}
     effect = EFFECTS[seed % len(EFFECTS)]
     r = run_case((seed, (effect,), None, 3))
     false = [(e["hypothesis"], e["delta_bic"], e["accepted"]) for e in r["log"]
-             if e["round"] >= 2 and effect_name_of_hypothesis(e["hypothesis"]) not in r["truth"]]
-    return {"name": r["name"], "found": r["found"], "false_later": false, "wall_s": r["wall_s"],
-            "max_delta_bic": max((d for _, d, _ in false), default=float("-inf"))}
-
-
-def effect_name_of_hypothesis(key):
-    return {"vehicle_load": "vehicle_mismatch", "vehicle_layout": "vehicle_mismatch"}.get(key, key)
+             if e["round"] >= 2 and reported_as[e["hypothesis"]] not in r["truth"]]
+    return {"name": r["name"], "found": r["found"], "false_later": false, "wall_s": r["wall_s"]}
 
 
 def run_case(args):

@@ -215,8 +215,9 @@ def _threshold(key, threshold, round_=0):
 
     ACCEPT_DELTA_BIC_ROUND_ONE holds thresholds calibrated per hypothesis on the first round
     of healthy tracks (a hypothesis whose null Delta BIC never comes near the common threshold
-    need not wait for it); later rounds, whose null distribution (the residual of an accepted
-    effect) was not calibrated, use the common threshold.  An explicit ``threshold`` other than
+    need not wait for it); later rounds use the common threshold (their null distribution, the
+    residual of an accepted effect, is measured by the benchmark's --calibrate-later but too
+    thinly to set per-hypothesis values from).  An explicit ``threshold`` other than
     the default overrides every per-hypothesis one."""
     if threshold != ACCEPT_DELTA_BIC:
         return threshold
