@@ -230,20 +230,25 @@ def test_kinematics_time_the_axles_with_deflection_bumps_not_acceleration_peaks(
     assert fit_kinematics(only, offsets).speed_at(0.0) == pytest.approx(v, rel=1e-9)
 
 
-def _recording_of(track, speed_kmh=110.0):
-    """Two rail deflection sensors, a wagon on ``track``, 3 um noise; and the believed scenario
-    (the preset track, Euler-Bernoulli rail)."""
+def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False):
+    """Two rail deflection sensors (and a rail accelerometer at the first), a wagon on ``track``
+    with ``irregularity``, noise 3 um (0.5 m/s^2); and the believed scenario (the preset track,
+    Euler-Bernoulli rail, no irregularity)."""
     from dataclasses import replace
     from railedu.motion import Motion
     from railedu.recording import add_noise, band_limit, resample
     from railedu.scenario import Scenario, Sensor, SolverSettings
     from railedu.solver import simulate
     sensors_ = (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6))
+    if acceleration:
+        sensors_ += (Sensor("rail_acceleration_ms2", 17.4),)
     believed = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
                         motion=Motion(speed_kmh=speed_kmh, start_x_m=2.0), sensors=sensors_,
                         solver=SolverSettings(dt_s=1e-4, t_end_s=1.4), name="believed")
-    rec = resample(band_limit(simulate(replace(believed, track=track)).to_recording(), 800.0), 1 / 2000.0)
-    return add_noise(rec, {c: 0.003 for c in rec.channels}, seed=3), believed
+    true = replace(believed, track=track, irregularity=irregularity)
+    rec = resample(band_limit(simulate(true).to_recording(), 800.0), 1 / 2000.0)
+    noise = {c: 0.5 if c.startswith("rail_acceleration") else 0.003 for c in rec.channels}
+    return add_noise(rec, noise, seed=3), believed
 
 
 def test_the_shear_discrepancy_term_is_one_timoshenko_rail():
@@ -310,3 +315,31 @@ def test_a_ballast_gap_that_closes_is_found_where_it_is(sleeper, gap_mm):
     c = H.fit_unsupported(Fitter(problem, scorer, state))
     assert c.parameters["sleeper"] == sleeper
     assert c.parameters["gap_mm"] == pytest.approx(gap_mm, rel=0.05)
+
+
+def test_a_wheel_flat_is_fitted_where_it_strikes_and_as_deep_as_it_is():
+    """A 1 mm flat on wheel 3 centred on the rail at x = 17.30 m, next to the sensors.  The
+    burst's peak sits a centimetre or more from the impact, and an impact placed off is fitted
+    better by a shallower flat: with the impact taken at the burst (+-6 cm) the depth came out
+    0.41 mm and the phase 12 mm off (measured before the impact-point search)."""
+    import math
+    from railedu.contact import Irregularity, WheelFlat
+    from railedu.diagnose import dynamic, engine
+    from railedu.diagnose.fit import Fitter
+    from railedu.diagnose.problem import build_problem, irregularity_for
+    depth, R = 1.0, 0.46
+    length = 1e3 * math.sqrt(8 * R * depth * 1e-3)
+    phase = (17.30 - (2.0 - 17.0)) % (2 * math.pi * R)      # wheel 3 starts 17 m behind x = 2 m
+    flat = Irregularity(kind="none", wheel_flats=(WheelFlat(3, depth, length, phase_m=phase),))
+    rec, believed = _recording_of(presets.zakeri2020_track(), irregularity=flat, acceleration=True)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    c = dynamic.fit_wheel_flat(Fitter(problem, scorer, state))
+    assert c.parameters["wheel"] == 3
+    # the solver steps 0.1 ms (3 mm of travel, 19 steps over the 57 mm flat): moving the flat by
+    # 0.4 mm changes -2 log L by ~80 of ~3000, and the best depth by up to ~8 % (measured 1.085);
+    # depth to 10 %, phase to 5 mm of rolled distance (measured 0.6 mm)
+    assert c.parameters["depth_mm"] == pytest.approx(depth, rel=0.10)
+    fitted = irregularity_for(c.model, believed.motion, problem.sign).wheel_flats[0]
+    assert abs(fitted.phase_m - phase) < 0.005
+

@@ -7,7 +7,8 @@ found them in the residual r = y - f(current model):
 * wheel flat: the high-passed residual (above ``FLAT_HIGHPASS_HZ``) in the windows where
   each wheel is within ``WINDOW_M`` of a sensor; a flat strikes with one wheel only, so
   one wheel's window holds at least ``FLAT_RATIO`` times the median energy of the others.
-  Where it strikes follows from the time of the burst and that wheel's position.
+  Where it strikes is estimated from the time of the burst and that wheel's position, then
+  searched with the solver on a 1 cm grid within 12 cm of that estimate.
 * corrugation: the spectrum of the residual during the passages shows a line at
   f0 = v / wavelength above ``LINE_MIN_HZ``, at least ``LINE_RATIO`` times the median
   level, and more than ``HARMONIC_BAND`` (relative) away from the harmonics k v / a of the
@@ -19,16 +20,22 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import least_squares
+from scipy.optimize import least_squares, minimize
 
 from railedu.vehicle import vehicle_model
 from railedu.diagnose.align import lowpass
-from railedu.diagnose.fit import Candidate, minimise_1d
+from railedu.diagnose.fit import Candidate, interval_1d, minimise_1d
 from railedu.diagnose.problem import wheel_positions
 
 FLAT_HIGHPASS_HZ = 40.0
 WINDOW_M = 1.2
 FLAT_RATIO = 4.0
+#: The impact point is searched on this grid within FLAT_X_SEARCH_M of the burst's estimate
+#: (the burst's peak can sit a few centimetres from the impact), then refined [m].
+FLAT_X_SEARCH_M = 0.12
+FLAT_X_STEP_M = 0.01
+#: The depth is bracketed on this grid (the catalogue's range, 0.1-4 mm), then refined [mm].
+FLAT_DEPTH_GRID_MM = (0.1, 0.3, 0.8, 1.6, 4.0)
 LINE_RATIO = 100.0
 LINE_MIN_HZ = 50.0
 HARMONIC_BAND = 0.08
@@ -84,8 +91,11 @@ def fit_wheel_flat(fitter, structure=None):
     R = vehicle_model(st.model.scenario.vehicle).wheel_radius_m
 
     def make(depth, x):
+        # x is where the flat's trailing end meets the rail: where a wheel that has lost contact
+        # over the flat lands, and a point that moves little with the depth
         length = 1e3 * np.sqrt(8 * R * depth * 1e-3)
-        return replace(st.model, flats=st.model.flats + ((wheel, float(depth), float(length), float(x)),))
+        centre = x - fitter.problem.sign * 0.5e-3 * length
+        return replace(st.model, flats=st.model.flats + ((wheel, float(depth), float(length), float(centre)),))
     cache = {}
 
     def f(ld, x=x_imp):
@@ -93,21 +103,39 @@ def fit_wheel_flat(fitter, structure=None):
         if key not in cache:
             cache[key] = fitter.objective(fitter.full(make(np.exp(ld), x)))
         return cache[key]
-    grid = np.log([0.3, 0.8, 1.6])
-    vals = [f(g) for g in grid]
+    # where the flat strikes first: the impact's response is a few milliseconds long, so a
+    # centimetre off in x fits a deeper flat worse than a shallow one and biases the depth low
+    reach = FLAT_X_SEARCH_M if structure is None else FLAT_X_STEP_M
+    ld = np.log(0.8)
+    xs = x_imp + np.arange(-reach, reach + 1e-9, FLAT_X_STEP_M)
+    x_imp = float(xs[int(np.argmin([f(ld, x) for x in xs]))])
+    x_imp, _ = minimise_1d(lambda x: f(ld, x), x_imp - FLAT_X_STEP_M, x_imp + FLAT_X_STEP_M, 0.001)
+    grid = np.log(FLAT_DEPTH_GRID_MM)
+    vals = [f(g, x_imp) for g in grid]
     i = int(np.argmin(vals))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, 2)]
-    ld, fx = minimise_1d(f, lo, hi, 0.04) if hi > lo else (grid[i], vals[i])
-    for dx in (-0.06, 0.06):
-        fd = f(ld, x_imp + dx)
-        if fd < fx:
-            fx, x_imp = fd, x_imp + dx
+    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    ld, fx = minimise_1d(lambda g: f(g, x_imp), lo, hi, 0.04) if hi > lo else (grid[i], vals[i])
+    # then both together: the point of the flat that strikes hardest moves with the depth and the
+    # speed (the wheel follows a shallow flat and lands past the end of a deep one)
+    d_lo, d_hi = np.log(FLAT_DEPTH_GRID_MM[0]), np.log(FLAT_DEPTH_GRID_MM[-1])
+
+    def g(u):
+        return f(float(np.clip(ld + 0.1 * u[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * u[1])
+    sol = minimize(g, [0.0, 0.0], method="Nelder-Mead",
+                   options={"initial_simplex": [[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]], "xatol": 0.05,
+                            "fatol": 0.5, "maxfev": 40})
+    if sol.fun < fx:
+        ld, x_imp, fx = float(np.clip(ld + 0.1 * sol.x[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * sol.x[1], sol.fun
     model = make(np.exp(ld), x_imp)
     pred = fitter.full(model)
+    fx = fitter.objective(pred)
+    # the depth's interval with the impact point held, its ends to 2 %
+    a, b = interval_1d(lambda g: f(g, x_imp), ld, fx, d_lo, d_hi, xtol=0.02)
     params = {"wheel": int(wheel), "depth_mm": round(float(np.exp(ld)), 3)}
-    return Candidate("wheel_flat", "wheel_flat", params, model, fitter.objective(pred), pred, 3,
-                     intervals={}, notes=(f"strikes the rail near x = {x_imp:.2f} m; burst energy "
-                                          f"{ratio:.0f} times that of the other wheels",),
+    return Candidate("wheel_flat", "wheel_flat", params, model, fx, pred, 3,
+                     intervals={"depth_mm": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
+                     notes=(f"strikes the rail near x = {x_imp:.2f} m; burst energy "
+                            f"{ratio:.0f} times that of the other wheels",),
                      structure=(wheel, x_imp, ratio), confirmed=True)
 
 
@@ -160,13 +188,15 @@ def fit_corrugation(fitter, structure=None):
             return _weighted(fitter, base + x[0] * rs + x[1] * rc)
         sol = least_squares(res, [0.0, 0.0], max_nfev=20)
         a, b = sol.x * PROBE_AMPLITUDE_MM
-        pred = base + sol.x[0] * rs + sol.x[1] * rc
-        return fitter.objective(pred), a, b
+        change = sol.x[0] * rs + sol.x[1] * rc
+        return fitter.objective(base + change), a, b, change
     trials = {}
     for lam in (lam0 * 0.985, lam0, lam0 * 1.015):
         trials[lam] = solve(lam)
     lam = min(trials, key=lambda k: trials[k][0])
-    _, a, b = trials[lam]
+    obj, a, b, change = trials[lam]
+    # the amplitude's interval: the fitted pattern scaled (the response is linear in a small amplitude)
+    s_lo, s_hi = interval_1d(lambda s: fitter.objective(fitter.state.full + s * change), 1.0, obj, 0.0, 3.0)
     if np.hypot(a, b) < CORRUGATION_MIN_AMPLITUDE_MM:
         return None     # the normal roughness of a rail head, not corrugation
     model = replace(st.model, corrugation=(lam, float(a), float(b)))
@@ -174,7 +204,8 @@ def fit_corrugation(fitter, structure=None):
     amp = float(np.hypot(a, b))
     params = {"wavelength_m": round(float(lam), 4), "amplitude_mm": round(amp, 4)}
     return Candidate("rail_corrugation", "rail_corrugation", params, model, fitter.objective(pred), pred, 3,
-                     intervals={"wavelength_m": [round(lam0 * 0.985, 4), round(lam0 * 1.015, 4)]},
+                     intervals={"wavelength_m": [round(lam0 * 0.985, 4), round(lam0 * 1.015, 4)],
+                                "amplitude_mm": [round(s_lo * amp, 4), round(s_hi * amp, 4)]},
                      notes=(f"a line at {f0:.0f} Hz in the residual, {ratio:.0f} times the median level; "
                             f"at {p.kin.B * 3.6:.0f} km/h that is a wavelength of {lam:.3f} m",),
                      structure=(f0, lam, ratio), confirmed=True)

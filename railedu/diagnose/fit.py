@@ -91,13 +91,15 @@ def minimise_1d(fun, lo: float, hi: float, xatol: float):
     return best
 
 
-def interval_1d(fun, x_best: float, f_best: float, lo: float, hi: float, rise: float = INTERVAL_RISE):
-    """[a, b] around x_best where fun <= f_best + rise (clipped to the bounds)."""
+def interval_1d(fun, x_best: float, f_best: float, lo: float, hi: float, rise: float = INTERVAL_RISE,
+                xtol: float | None = None):
+    """[a, b] around x_best where fun <= f_best + rise (clipped to the bounds); ends to ``xtol``
+    (default a thousandth of the range)."""
     g = lambda x: fun(x) - f_best - rise  # noqa: E731
     out = []
     for end in (lo, hi):
         try:
-            out.append(float(brentq(g, min(x_best, end), max(x_best, end), xtol=1e-3 * (hi - lo)))
+            out.append(float(brentq(g, min(x_best, end), max(x_best, end), xtol=xtol or 1e-3 * (hi - lo)))
                        if g(end) > 0 else float(end))
         except ValueError:
             out.append(float(end))
