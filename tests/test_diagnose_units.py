@@ -343,3 +343,29 @@ def test_a_wheel_flat_is_fitted_where_it_strikes_and_as_deep_as_it_is():
     fitted = irregularity_for(c.model, believed.motion, problem.sign).wheel_flats[0]
     assert abs(fitted.phase_m - phase) < 0.005
 
+
+def test_the_joint_refit_takes_out_exactly_the_one_effect():
+    """Each accepted effect is removed from the final model before it is fitted again: the change
+    is read off the models before and after it was added, and everything else stays."""
+    from dataclasses import replace
+    from railedu.diagnose.joint import without
+    from railedu.diagnose.hypotheses import scaled_vehicle, with_defect
+    from railedu.diagnose.problem import Model
+    from railedu.scenario import Scenario
+    from railedu.motion import Motion
+    from railedu.track import Defect
+    sc = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(), motion=Motion(speed_kmh=90.0))
+    m0 = Model(sc, (0.0, 25.0, 0.0))
+    soft = Defect("soft_spot", from_sleeper=20, to_sleeper=22, stiffness_factor=0.5)
+    hang = Defect("unsupported_sleeper", sleeper=30, gap_mm=None)
+    m1 = with_defect(m0, soft)                                             # first finding
+    m2 = replace(with_defect(m1, hang), flats=((2, 0.8, 54.0, 17.3),))     # second: sleeper and flat
+    m3 = replace(m2, corrugation=(0.2, 0.02, 0.0))                         # third
+    assert without(m3, m0, m1).scenario.track.defects == (hang,)
+    assert without(m3, m1, m2) == replace(m3, flats=(), scenario=m1.scenario)
+    assert without(m3, m2, m3) == m2
+    # a load change that a later finding replaced again cannot be taken out alone
+    heavy = replace(m3, scenario=replace(m3.scenario, vehicle=scaled_vehicle(sc.vehicle, 1.2)))
+    heavier = replace(heavy, scenario=replace(heavy.scenario, vehicle=scaled_vehicle(sc.vehicle, 1.3)))
+    assert without(heavier, m3, heavy) is None
+    assert without(heavy, m3, heavy) == m3

@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from railedu.diagnose import crossval, dynamic, hypotheses as H
+from railedu.diagnose import crossval, dynamic, hypotheses as H, joint
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
@@ -299,6 +299,10 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
         state = realign(problem, scorer, State(c.model, c.prediction, predict_qs(problem, c.model),
                                                scorer.objective(problem, c.prediction)))
         n_full += 1
+    # effects found early were fitted without the later ones: fit each again with the others present
+    state, accepted = joint.refit_jointly(
+        problem, scorer, state, accepted, confirm=confirm, say=say,
+        fitter_for=lambda hyp, st: _fitter_for(hyp, _fitters(problem, scorer, quasi_scorer, st)))
     say("writing the report", 0.95)
     return make_report(problem, scorer, base_state, state, accepted, ambiguities, log,
                        wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold,
