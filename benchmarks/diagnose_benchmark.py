@@ -126,6 +126,27 @@ def run_later_statistic(seed):
     return {"name": r["name"], "found": r["found"], "false_later": false, "wall_s": r["wall_s"]}
 
 
+def excess_reduction(rep, noise_sd: dict) -> float:
+    """1 - (residual above the sensor noise after the findings) / (the same before them).
+
+    Per channel the part of the mean-square residual above the noise the generator added,
+    e_c = max(rms_c^2 - sd_c^2, 0), in units of the channel's signal, summed over channels;
+    before: the believed model with the track's scatter fitted (no finding), after: the final
+    model.  Noise cannot be fitted, so a model that explains every concealed effect scores 1
+    (less what remains of the model-form error: beam theory, mesh, damping); a null case,
+    where nothing is found, scores 0.  The noise levels come from the answer key."""
+    chans = list(rep.channels)
+    num = den = 0.0
+    for k in chans:
+        sig2 = float(np.mean(np.square(rep.recorded[chans.index(k)])))
+        if sig2 <= 0:
+            continue
+        sd2 = noise_sd.get(k, 0.0) ** 2
+        num += max(rep.final_rms[k] ** 2 - sd2, 0.0) / sig2
+        den += max(rep.scatter_only_rms[k] ** 2 - sd2, 0.0) / sig2
+    return 1.0 - float(np.sqrt(num / den)) if den > 0 else float("nan")
+
+
 def run_case(args):
     seed, effects, threshold, max_findings = args
     from railedu.diagnose import diagnose
@@ -145,6 +166,7 @@ def run_case(args):
             "extra": [f for f in found if f not in truth_names], "rms_reduction": 1 - rep.relative_final_rms,
             "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
             "rms_reduction_by_findings": 1 - rep.relative_rms_of(before=rep.scatter_only_rms),
+            "excess_reduction_by_findings": excess_reduction(rep, case.truth["noise_sd"]),
             "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
             "channels": list(case.recording.channels)}
@@ -191,14 +213,19 @@ def table(results) -> str:
     m, lo, hi = boot_median([r["rms_reduction"] for r in effect_cases])
     rows.append("| median RMS residual reduction, believed -> final model, effect cases | "
                 f"{100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % "
-                f"| >= 70 % |")
+                f"| (the report's figure) |")
     for label, key, group in (("the same, null cases (the fitted scatter alone, no finding)", "rms_reduction", nulls),
                               ("the same, effect cases, deflection channels only", "rms_reduction_deflection",
                                effect_cases),
                               ("effect cases: scatter-only fit -> final model (the findings' own share)",
-                               "rms_reduction_by_findings", effect_cases)):
+                               "rms_reduction_by_findings", effect_cases),
+                              ("effect cases: the same, of the residual above the sensor noise",
+                               "excess_reduction_by_findings", effect_cases),
+                              ("null cases: the same, of the residual above the sensor noise",
+                               "excess_reduction_by_findings", nulls)):
         m, lo, hi = boot_median([r.get(key, float("nan")) for r in group])
-        rows.append(f"| {label} | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | (information) |")
+        target = ">= 70 %" if key == "excess_reduction_by_findings" and group is effect_cases else "(information)"
+        rows.append(f"| {label} | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | {target} |")
     m, lo, hi = boot_median([r["param_errors"][k] for r in results for k in r["param_errors"]])
     rows.append(f"| median parameter error | {100 * m:.1f} % | {100 * lo:.1f}-{100 * hi:.1f} % | |")
     w = [r["wall_s"] for r in results]

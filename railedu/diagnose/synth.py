@@ -259,6 +259,6 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
     import tomllib
     believed = scenario_from_dict(tomllib.loads(toml), name=f"case{seed}")
     truth = {"effects": truths, "sensor_sleeper": k0, "speed_kmh": round(v_true, 3),
-             "channels": list(rec.channels)}
+             "channels": list(rec.channels), "noise_sd": {c: float(s) for c, s in std.items()}}
     name = "+".join(effects) if effects else "null"
     return Case(f"{name}-{seed}", rec, believed, toml, truth)
