@@ -167,6 +167,8 @@ def run_case(args):
             "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
             "rms_reduction_by_findings": 1 - rep.relative_rms_of(before=rep.scatter_only_rms),
             "excess_reduction_by_findings": excess_reduction(rep, case.truth["noise_sd"]),
+            "level_named": any("deflection_level" in a.get("alternative_parameters", {})
+                               for a in rep.cannot_tell_apart),
             "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
             "channels": list(case.recording.channels)}
@@ -226,6 +228,11 @@ def table(results) -> str:
         m, lo, hi = boot_median([r.get(key, float("nan")) for r in group])
         target = ">= 70 %" if key == "excess_reduction_by_findings" and group is effect_cases else "(information)"
         rows.append(f"| {label} | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | {target} |")
+    loads = [r for r in results if "vehicle_load" in r["effects"]]
+    for label, group in (("axle-load cases", loads), ("null cases", nulls)):
+        k = sum(bool(r.get("level_named")) for r in group)
+        rows.append(f"| deflection level named as 'load or track stiffness', {label} | {k}/{len(group)} | | "
+                    "(information) |")
     m, lo, hi = boot_median([r["param_errors"][k] for r in results for k in r["param_errors"]])
     rows.append(f"| median parameter error | {100 * m:.1f} % | {100 * lo:.1f}-{100 * hi:.1f} % | |")
     w = [r["wall_s"] for r in results]

@@ -230,10 +230,10 @@ def test_kinematics_time_the_axles_with_deflection_bumps_not_acceleration_peaks(
     assert fit_kinematics(only, offsets).speed_at(0.0) == pytest.approx(v, rel=1e-9)
 
 
-def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False):
-    """Two rail deflection sensors (and a rail accelerometer at the first), a wagon on ``track``
-    with ``irregularity``, noise 3 um (0.5 m/s^2); and the believed scenario (the preset track,
-    Euler-Bernoulli rail, no irregularity)."""
+def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False, vehicle=None):
+    """Two rail deflection sensors (and a rail accelerometer at the first), a wagon (or ``vehicle``)
+    on ``track`` with ``irregularity``, noise 3 um (0.5 m/s^2); and the believed scenario (the preset
+    track, Euler-Bernoulli rail, the preset wagon, no irregularity)."""
     from dataclasses import replace
     from railedu.motion import Motion
     from railedu.recording import add_noise, band_limit, resample
@@ -245,7 +245,7 @@ def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False)
     believed = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
                         motion=Motion(speed_kmh=speed_kmh, start_x_m=2.0), sensors=sensors_,
                         solver=SolverSettings(dt_s=1e-4, t_end_s=1.4), name="believed")
-    true = replace(believed, track=track, irregularity=irregularity)
+    true = replace(believed, track=track, irregularity=irregularity, vehicle=vehicle or believed.vehicle)
     rec = resample(band_limit(simulate(true).to_recording(), 800.0), 1 / 2000.0)
     noise = {c: 0.5 if c.startswith("rail_acceleration") else 0.003 for c in rec.channels}
     return add_noise(rec, noise, seed=3), believed
@@ -369,3 +369,26 @@ def test_the_joint_refit_takes_out_exactly_the_one_effect():
     heavier = replace(heavy, scenario=replace(heavy.scenario, vehicle=scaled_vehicle(sc.vehicle, 1.3)))
     assert without(heavier, m3, heavy) is None
     assert without(heavy, m3, heavy) == m3
+
+
+def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
+    """Believed loaded, ran empty: deflections alone cannot tell a lighter wagon from a stiffer
+    track, so no finding claims either, but the report gives the deflection level and names both
+    (and the sensor that would separate them).  The same recording with the believed wagon: level 1."""
+    from dataclasses import replace
+    from railedu.diagnose import diagnose
+    from railedu.vehicle import vehicle_model
+    wagon = presets.zakeri2020_wagon()
+    empty = replace(wagon, carbody_mass_kg=0.45 * wagon.carbody_mass_kg)
+    ratio = vehicle_model(empty).static_wheel_load_N.mean() / vehicle_model(wagon).static_wheel_load_N.mean()
+    rec, believed = _recording_of(presets.zakeri2020_track(), vehicle=empty)
+    rep = diagnose(rec, believed)
+    # quasi-static deflection is linear in the load; the dynamic part at 110 km/h and the noise
+    # (3 um on ~0.7 mm) leave about 1 %: level to 3 %
+    assert rep.localisation["deflection_level"] == pytest.approx(ratio, rel=0.03)
+    assert any("axle load" in a["finding"] and "stiff" in a["alternative"] for a in rep.cannot_tell_apart)
+    assert "wheel-load" in rep.summary()
+    rec, believed = _recording_of(presets.zakeri2020_track())
+    rep = diagnose(rec, believed)
+    assert rep.localisation["deflection_level"] == pytest.approx(1.0, abs=0.02)
+    assert not rep.cannot_tell_apart

@@ -10,7 +10,8 @@ sleeper), in frequency (which band) and against load (linear or not).
 * bands: share of the residual energy in each band of ``BANDS_HZ``.
 * load: the recorded signal regressed on the model's, y = a m + b m^2 / max|m| over the
   samples where m exceeds 20 % of its peak; nonlinearity = b / (a + b) (a gap that closes
-  under load, or lost contact, makes it large).
+  under load, or lost contact, makes it large).  ``deflection_level``: one gain for all
+  deflection channels together (load or whole-track stiffness, which deflections cannot separate).
 """
 from __future__ import annotations
 
@@ -19,6 +20,11 @@ import numpy as np
 from railedu.diagnose.dynamic import wheel_windows
 
 BANDS_HZ = ((0.0, 10.0), (10.0, 30.0), (30.0, 60.0), (60.0, 150.0), (150.0, 600.0))
+#: Outside this range the final model's deflection level is reported as "load or track stiffness".
+#: On 40 healthy generated tracks (seeds 500-519, 900-919) the believed model's level was 1.00-1.26
+#: (its Euler-Bernoulli rail misses the rail's shear deflection, some 8 %, and the support scatter
+#: moves the rest); on four empty wagons believed loaded, 0.69-0.77.
+DEFLECTION_LEVEL_RANGE = (0.85, 1.4)
 
 
 def axle_sensor_matrix(problem, model, residual) -> np.ndarray:
@@ -71,6 +77,35 @@ def load_scaling(problem, prediction) -> dict:
         (a, b), *_ = np.linalg.lstsq(X, problem.y[c][sel], rcond=None)
         out[name] = {"gain": round(float(a + b), 3), "nonlinearity": round(float(b / (a + b)) if a + b else 0.0, 3)}
     return out
+
+
+def deflection_level(problem, prediction):
+    """The measured deflections over the model's, one gain s for all deflection channels:
+    y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds 20 % of
+    its peak; None without a deflection channel.  A load change and a change of the whole
+    track's stiffness both scale it, and nothing else in a deflection recording tells them apart."""
+    rows, ys, cols = [], [], []
+    defl = [c for c in range(problem.n_channels) if problem.quantities[c].endswith("deflection_mm")]
+    for i, c in enumerate(defl):
+        m = prediction[c]
+        peak = float(np.max(np.abs(m))) or 1.0
+        sel = problem.usable[c] & (np.abs(m) > 0.2 * peak)
+        if sel.sum() < 8:
+            continue
+        rows.append(m[sel])
+        ys.append(problem.y[c][sel])
+        cols.append(i)
+    if not rows:
+        return None
+    n = sum(len(r) for r in rows)
+    X = np.zeros((n, 1 + len(rows)))
+    k = 0
+    for i, r in enumerate(rows):
+        X[k:k + len(r), 0] = r
+        X[k:k + len(r), 1 + i] = 1.0
+        k += len(r)
+    sol, *_ = np.linalg.lstsq(X, np.concatenate(ys), rcond=None)
+    return float(sol[0])
 
 
 def localise(problem, scorer, model, prediction) -> dict:

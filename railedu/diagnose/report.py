@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from railedu.diagnose.localise import localise
+from railedu.diagnose.localise import DEFLECTION_LEVEL_RANGE, deflection_level, localise
 from railedu.diagnose.select import with_discrepancy
 from railedu.diagnose.sensors import ChannelCheck
 from railedu.vehicle import vehicle_model
@@ -120,8 +120,12 @@ class Report:
                          "scatter fitted (model-form error, e.g. a beam theory without shear); support, pad, load "
                          "and speed effects were judged without it.")
         if not self.findings:
+            level = self.localisation.get("deflection_level")
+            off = any("deflection_level" in a.get("alternative_parameters", {}) for a in self.cannot_tell_apart)
             lines.append("No finding: nothing the catalogue knows explains the residual better than the normal "
-                         "sleeper-to-sleeper scatter of a real track.")
+                         "sleeper-to-sleeper scatter of a real track" + (
+                             f", but the deflections as a whole are {level:.2f} times the model's (see below)."
+                             if off else "."))
         for f in self.findings:
             lines.append(f"{f.explanation[0].upper()}{f.explanation[1:]}. Evidence: {f.evidence}.")
         for amb in self.cannot_tell_apart:
@@ -259,6 +263,18 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                               for c, j, t, v in k.table]}
     loc = localise(problem, scorer, base.model, base.full)
     loc["model_form_channels"] = list(model_form_channels)
+    level = deflection_level(problem, final.full)
+    loc["deflection_level"] = None if level is None else round(level, 3)
+    ambiguities = list(ambiguities)
+    if level is not None and not DEFLECTION_LEVEL_RANGE[0] <= level <= DEFLECTION_LEVEL_RANGE[1]:
+        # deflection scales with the load, and as k^(-3/4) with a beam's foundation stiffness k
+        ambiguities.append({"finding": f"an axle load {level:.2f} times the believed one",
+                            "alternative": f"a track about {level ** (-4 / 3):.2f} times as stiff as believed "
+                                           "(pads, ballast and subgrade together; deflection ~ k^(-3/4))",
+                            "alternative_parameters": {"deflection_level": round(level, 3)},
+                            "delta_bic_gap": 0.0,
+                            "sensor_that_would_settle_it": "a wheel-load measuring site (strain gauges on the rail "
+                                                           "web between two sleepers)"})
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
     after = with_discrepancy(scorer, problem, final.full)
