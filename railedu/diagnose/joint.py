@@ -7,8 +7,9 @@ When the search stops, each earlier effect in turn is taken out of the final mod
 fitted again with the others present, its structure held (the sleeper, the span, the wheel,
 the wavelength): one sweep of coordinate descent on -2 log L, which ends with the last
 effect when any earlier one moved.  A refit is kept only when the solver's -2 log L of the
-whole model falls; the finding's evidence stays the one it was accepted with, and its RMS
-reduction is then measured against the final model without it.
+whole model falls, on the channels that hypothesis is judged on in the search; the finding's
+evidence stays the one it was accepted with, its Delta BIC given all the other findings is
+added to its notes, and its RMS reduction is then measured against the final model without it.
 
 Only effects that live in the track, the wheels or the axle load are refitted; the speed and
 the axle layout are tied to the train's timing, which realignment already refits.
@@ -58,17 +59,25 @@ def _refit_one(problem, scorer, state, item, fitter_for, confirm):
     s0 = State(m0, full0, predict_qs(problem, m0), scorer.objective(problem, full0))
     f = fitter_for(hyp, s0)
     new = hyp.fit(f, structure=cand.structure)
-    if new is None:
-        return state, item
-    new = confirm(problem, f.scorer, hyp, new, f)
+    if new is not None:
+        new = confirm(problem, f.scorer, hyp, new, f)
+    # judged on the channels the hypothesis is judged on in the search (support effects leave out
+    # channels the believed model cannot reproduce)
+    now = f.scorer.objective(problem, state.full)
+    if new is None or new.obj >= now:
+        given = f.scorer.delta_bic(f.state.obj, now, cand.n_params)
+        return state, (hyp, replace(cand, notes=tuple(cand.notes) + (_given(given),)), dbic, before)
     obj = scorer.objective(problem, new.prediction)
-    if obj >= state.obj:
-        return state, item
     moved = ", ".join(f"{k} {cand.parameters[k]} -> {v}" for k, v in new.parameters.items()
                       if isinstance(v, (int, float)) and cand.parameters.get(k) != v)
     note = "refitted with the other findings in the model" + (f" ({moved})" if moved else "")
-    new = replace(new, notes=tuple(new.notes) + (note,))
+    given = f.scorer.delta_bic(f.state.obj, new.obj, new.n_params)
+    new = replace(new, notes=tuple(new.notes) + (note, _given(given)))
     return State(new.model, new.prediction, predict_qs(problem, new.model), obj), (hyp, new, dbic, s0)
+
+
+def _given(dbic: float) -> str:
+    return f"Delta BIC given the other findings {dbic:.0f}"
 
 
 def refit_jointly(problem, scorer, state, accepted, fitter_for, confirm, say=lambda msg, frac: None):
@@ -85,7 +94,7 @@ def refit_jointly(problem, scorer, state, accepted, fitter_for, confirm, say=lam
             continue
         say(f"refitting {item[0].key} with the other findings", 0.92)
         state, accepted[i] = _refit_one(problem, scorer, state, item, fitter_for, confirm)
-        moved = moved or accepted[i] is not item
+        moved = moved or accepted[i][1].model is not item[1].model
     if moved and accepted[-1][0].key in REFIT:
         state, accepted[-1] = _refit_one(problem, scorer, state, accepted[-1], fitter_for, confirm)
     return state, accepted
