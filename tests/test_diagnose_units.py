@@ -392,3 +392,21 @@ def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
     rep = diagnose(rec, believed)
     assert rep.localisation["deflection_level"] == pytest.approx(1.0, abs=0.02)
     assert not rep.cannot_tell_apart
+
+
+def test_a_different_axle_layout_is_found_and_its_interval_holds_the_truth():
+    """A wagon with 2.2 m axle spacing and 12.0 m bogie centres passes sensors that believe the
+    preset wagon: the layout is found, and its interval (the fitted value times 1 -+ 9 %, the scale
+    that trades with the speed, widened by the curvature's 95 %) holds the true values."""
+    from dataclasses import replace
+    from railedu.diagnose import diagnose
+    wagon = presets.zakeri2020_wagon()
+    other = replace(wagon, axle_spacing_m=2.2, bogie_centres_m=12.0)
+    rec, believed = _recording_of(presets.zakeri2020_track(), vehicle=other)
+    rep = diagnose(rec, believed)
+    f = next(f for f in rep.findings if f.effect == "vehicle_mismatch")
+    for key, true in (("axle_spacing_m", 2.2), ("bogie_centres_m", 12.0)):
+        lo, hi = f.intervals[key]
+        assert lo <= true <= hi
+        # two sensor positions 1.2 m apart time the axles to well under a millisecond: 2 %
+        assert f.parameters[key] == pytest.approx(true, rel=0.02)

@@ -255,8 +255,8 @@ def fit_vehicle_layout(fitter, structure=None):
         pred = fitter.surrogate(model)
         obj = fitter.objective(pred)
         if best is None or obj < best[0]:
-            best = (obj, model, pred, x)
-    obj, model, pred, x = best
+            best = (obj, model, pred, x, sol)
+    obj, model, pred, x, sol = best
     r1, r2 = x[0] / veh.axle_spacing_m, x[1] / veh.bogie_centres_m
     if max(abs(r1 - 1), abs(r2 - 1)) < LAYOUT_MIN_CHANGE:
         return None     # the believed vehicle, up to the model's own error: not a different vehicle
@@ -266,7 +266,19 @@ def fit_vehicle_layout(fitter, structure=None):
     params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
                         f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",
               "axle_spacing_m": round(float(x[0]), 3), "bogie_centres_m": round(float(x[1]), 3)}
-    return Candidate("vehicle_layout", "vehicle_mismatch", params, model, obj, pred, 2, structure="layout")
+    # intervals: the curvature of sum(res^2) = -2 log L gives a few millimetres, far less than the
+    # common scale that trades with the speed (see LAYOUT_MIN_SCALE: 707 fitted 1.958 m for 2.042,
+    # 110 2.073 m for 1.961); the interval is the fitted value times 1 -+ LAYOUT_MIN_SCALE, widened
+    # by the curvature's 95 %
+    try:
+        sd = 1.96 * np.sqrt(np.maximum(np.diag(np.linalg.inv(sol.jac.T @ sol.jac))[:2], 0.0))
+    except np.linalg.LinAlgError:
+        sd = np.zeros(2)
+    intervals = {k: [round(float(x[i] * (1 - LAYOUT_MIN_SCALE) - sd[i]), 3),
+                     round(float(x[i] * (1 + LAYOUT_MIN_SCALE) + sd[i]), 3)]
+                 for i, k in enumerate(("axle_spacing_m", "bogie_centres_m"))}
+    return Candidate("vehicle_layout", "vehicle_mismatch", params, model, obj, pred, 2, intervals=intervals,
+                     structure="layout")
 
 
 def fit_vehicle_load(fitter, structure=None):
