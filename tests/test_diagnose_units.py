@@ -410,3 +410,21 @@ def test_a_different_axle_layout_is_found_and_its_interval_holds_the_truth():
         assert lo <= true <= hi
         # two sensor positions 1.2 m apart time the axles to well under a millisecond: 2 %
         assert f.parameters[key] == pytest.approx(true, rel=0.02)
+
+
+def test_a_layout_whose_bogie_axles_pass_as_one_bump_is_still_found():
+    """Axles 1.8 m apart pass the sensors as one bump per bogie (two passages per sensor, not
+    four), so the passage times cannot give the offsets; fitted from the believed 2.5 / 17.0 m
+    the layout fell into another minimum and nothing was found (measured before the start from
+    the bumps' spacing).  The bumps' spacing times the speed gives the bogie centres."""
+    from dataclasses import replace
+    from railedu.diagnose import diagnose
+    from railedu.diagnose.problem import build_problem
+    wagon = presets.zakeri2020_wagon()
+    rec, believed = _recording_of(presets.zakeri2020_track(),
+                                  vehicle=replace(wagon, axle_spacing_m=1.8, bogie_centres_m=10.0))
+    assert [len(t) for t in build_problem(rec, believed).passages.times_s] == [2, 2]
+    f = next(f for f in diagnose(rec, believed).findings if f.effect == "vehicle_mismatch")
+    # the waveforms of two sensor positions, 3 um noise: 2 % (measured 0.0 % and 0.01 %)
+    assert f.parameters["axle_spacing_m"] == pytest.approx(1.8, rel=0.02)
+    assert f.parameters["bogie_centres_m"] == pytest.approx(10.0, rel=0.02)

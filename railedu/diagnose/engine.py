@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from railedu.diagnose import crossval, dynamic, hypotheses as H, joint
+from railedu.diagnose import crossval, dynamic, hypotheses as H, joint, layout
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
@@ -53,7 +53,7 @@ NARROW_SPAN = 2
 CATALOGUE = (
     H.Hypothesis("speed_change", "speed_change", 0, "the train was accelerating or braking", H.fit_speed_change),
     H.Hypothesis("vehicle_layout", "vehicle_mismatch", 0, "the axles are not where the believed vehicle has them",
-                 H.fit_vehicle_layout),
+                 layout.fit_vehicle_layout),
     H.Hypothesis("vehicle_load", "vehicle_mismatch", 1, "the axle load is not the believed one", H.fit_vehicle_load),
     H.Hypothesis("unsupported_sleeper", "unsupported_sleeper", 1,
                  "a sleeper hangs from the rail with a gap under it (voided ballast)", H.fit_unsupported),
