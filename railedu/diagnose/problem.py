@@ -24,7 +24,7 @@ import numpy as np
 from railedu.errors import InputError
 from railedu.motion import Motion, kinematics
 from railedu.recording import parse_channel_name
-from railedu.scenario import Scenario, Sensor, SolverSettings
+from railedu.scenario import Scenario, Sensor
 from railedu.solver import default_duration_s
 from railedu.vehicle import vehicle_model
 

@@ -22,7 +22,6 @@ import numpy as np
 
 from railedu.diagnose.localise import DEFLECTION_LEVEL_RANGE, deflection_level, localise
 from railedu.diagnose.select import with_discrepancy
-from railedu.diagnose.sensors import ChannelCheck
 from railedu.vehicle import vehicle_model
 
 FORMAT = "railedu-diagnosis/1"

@@ -37,7 +37,7 @@ from railedu.contact import Irregularity, WheelFlat
 from railedu.motion import Motion
 from railedu.recording import add_noise, add_offset, band_limit, clip, resample, shift_time
 from railedu.scenario import Scenario, Sensor, SolverSettings, scenario_from_dict
-from railedu.track import Defect, Rail
+from railedu.track import Defect
 from railedu.vehicle import vehicle_model
 
 EFFECTS = ("unsupported_sleeper", "unsupported_sleeper_gap", "soft_spot", "pad_stiffness", "speed_change",
@@ -101,7 +101,6 @@ def _gap_closes(sc) -> bool:
 
 def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
     """(truth entry, track, vehicle, irregularity pieces, motion override, clip)."""
-    x0 = (k0 - 1) * spacing
     truth = {"effect": name.replace("_gap", "").replace("vehicle_load", "vehicle_mismatch")
              .replace("vehicle_layout", "vehicle_mismatch")}
     irr, flat, motion, clipping = None, None, None, None
