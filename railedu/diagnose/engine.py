@@ -26,7 +26,8 @@ from railedu.diagnose import crossval, dynamic, hypotheses as H, joint, layout
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
-from railedu.diagnose.select import ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_ROUND_ONE, build_scorer, restrict_to_adequate
+from railedu.diagnose.select import (ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_LATER, ACCEPT_DELTA_BIC_ROUND_ONE, build_scorer,
+                                     restrict_to_adequate)
 from railedu.vehicle import vehicle_model
 
 MAX_FINDINGS = 3
@@ -215,13 +216,14 @@ def _threshold(key, threshold, round_=0):
 
     ACCEPT_DELTA_BIC_ROUND_ONE holds thresholds calibrated per hypothesis on the first round
     of healthy tracks (a hypothesis whose null Delta BIC never comes near the common threshold
-    need not wait for it); later rounds use the common threshold (their null distribution, the
-    residual of an accepted effect, is measured by the benchmark's --calibrate-later but too
-    thinly to set per-hypothesis values from).  An explicit ``threshold`` other than
-    the default overrides every per-hypothesis one."""
+    need not wait for it); ACCEPT_DELTA_BIC_LATER those of later rounds, where the null is what a
+    false candidate scores once a true effect is accepted (the benchmark's --calibrate-later:
+    on 40 single-effect tracks the false support candidates stayed below 8); every other
+    hypothesis uses the common threshold.  An explicit ``threshold`` other than the default
+    overrides every per-hypothesis one."""
     if threshold != ACCEPT_DELTA_BIC:
         return threshold
-    return ACCEPT_DELTA_BIC_ROUND_ONE.get(key, threshold) if round_ == 0 else threshold
+    return ACCEPT_DELTA_BIC_ROUND_ONE.get(key, threshold) if round_ == 0 else ACCEPT_DELTA_BIC_LATER.get(key, threshold)
 
 
 def _fitters(problem, scorer, quasi_scorer, state):

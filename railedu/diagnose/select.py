@@ -55,6 +55,10 @@ ACCEPT_DELTA_BIC = 45.0
 #: evidence).
 ACCEPT_DELTA_BIC_ROUND_ONE = {"soft_spot": 20.0, "unsupported_sleeper": 20.0, "speed_change": 20.0,
                               "vehicle_layout": 20.0}
+#: Later rounds: the support hypotheses from 30.  With their candidates screened from 5, the false
+#: later-round ones on 40 single-effect tracks (seeds 1100-1139, --calibrate-later 40) scored at most
+#: 7.4 (unsupported sleeper) and 4.1 (soft spot): 30 is more than 20 above, as in round one.
+ACCEPT_DELTA_BIC_LATER = {"soft_spot": 30.0, "unsupported_sleeper": 30.0}
 SCATTER_REACH_M = 3.0
 #: A channel that the believed model (with its discrepancy terms fitted) leaves with a relative RMS
 #: residual above this is dominated by model-form error (e.g. another simulator's beam theory in
