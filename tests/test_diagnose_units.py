@@ -386,12 +386,13 @@ def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
     # quasi-static deflection is linear in the load; the dynamic part at 110 km/h and the noise
     # (3 um on ~0.7 mm) leave about 1 %: level to 3 %
     assert rep.localisation["deflection_level"] == pytest.approx(ratio, rel=0.03)
+    assert rep.level_named
     assert any("axle load" in a["finding"] and "stiff" in a["alternative"] for a in rep.cannot_tell_apart)
     assert "wheel-load" in rep.summary()
     rec, believed = _recording_of(presets.zakeri2020_track())
     rep = diagnose(rec, believed)
     assert rep.localisation["deflection_level"] == pytest.approx(1.0, abs=0.02)
-    assert not rep.cannot_tell_apart
+    assert not rep.cannot_tell_apart and not rep.level_named
 
 
 def test_a_different_axle_layout_is_found_and_its_interval_holds_the_truth():

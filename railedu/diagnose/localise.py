@@ -84,9 +84,10 @@ def deflection_level(problem, prediction):
     y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds 20 % of
     its peak; None without a deflection channel.  A load change and a change of the whole
     track's stiffness both scale it, and nothing else in a deflection recording tells them apart."""
-    rows, ys, cols = [], [], []
-    defl = [c for c in range(problem.n_channels) if problem.quantities[c].endswith("deflection_mm")]
-    for i, c in enumerate(defl):
+    rows, ys = [], []
+    for c in range(problem.n_channels):
+        if not problem.quantities[c].endswith("deflection_mm"):
+            continue
         m = prediction[c]
         peak = float(np.max(np.abs(m))) or 1.0
         sel = problem.usable[c] & (np.abs(m) > 0.2 * peak)
@@ -94,7 +95,6 @@ def deflection_level(problem, prediction):
             continue
         rows.append(m[sel])
         ys.append(problem.y[c][sel])
-        cols.append(i)
     if not rows:
         return None
     n = sum(len(r) for r in rows)

@@ -105,6 +105,11 @@ class Report:
     def effects(self) -> list:
         return [f.effect for f in self.findings]
 
+    @property
+    def level_named(self) -> bool:
+        """Is the deflection level named as "axle load or track stiffness" (cannot_tell_apart)?"""
+        return any("deflection_level" in a.get("alternative_parameters", {}) for a in self.cannot_tell_apart)
+
     def summary(self) -> str:
         lines = []
         a = self.alignment
@@ -120,11 +125,10 @@ class Report:
                          "and speed effects were judged without it.")
         if not self.findings:
             level = self.localisation.get("deflection_level")
-            off = any("deflection_level" in a.get("alternative_parameters", {}) for a in self.cannot_tell_apart)
             lines.append("No finding: nothing the catalogue knows explains the residual better than the normal "
                          "sleeper-to-sleeper scatter of a real track" + (
                              f", but the deflections as a whole are {level:.2f} times the model's (see below)."
-                             if off else "."))
+                             if self.level_named else "."))
         for f in self.findings:
             lines.append(f"{f.explanation[0].upper()}{f.explanation[1:]}. Evidence: {f.evidence}.")
         for amb in self.cannot_tell_apart:
