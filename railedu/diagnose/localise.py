@@ -63,19 +63,26 @@ def frequency_bands(problem, residual) -> dict:
     return out
 
 
-def load_scaling(problem, prediction) -> dict:
-    out = {}
-    for c, name in enumerate(problem.channels):
+def _loaded_samples(problem, prediction):
+    """(channel index, model m_c, selection) for each deflection channel: the usable samples where
+    |m_c| exceeds 20 % of its peak (at least 8 of them)."""
+    for c in range(problem.n_channels):
         if not problem.quantities[c].endswith("deflection_mm"):
             continue
         m = prediction[c]
+        sel = problem.usable[c] & (np.abs(m) > 0.2 * (float(np.max(np.abs(m))) or 1.0))
+        if sel.sum() >= 8:
+            yield c, m, sel
+
+
+def load_scaling(problem, prediction) -> dict:
+    out = {}
+    for c, m, sel in _loaded_samples(problem, prediction):
         peak = float(np.max(np.abs(m))) or 1.0
-        sel = problem.usable[c] & (np.abs(m) > 0.2 * peak)
-        if sel.sum() < 8:
-            continue
         X = np.column_stack([m[sel], m[sel] ** 2 / peak])
         (a, b), *_ = np.linalg.lstsq(X, problem.y[c][sel], rcond=None)
-        out[name] = {"gain": round(float(a + b), 3), "nonlinearity": round(float(b / (a + b)) if a + b else 0.0, 3)}
+        out[problem.channels[c]] = {"gain": round(float(a + b), 3),
+                                    "nonlinearity": round(float(b / (a + b)) if a + b else 0.0, 3)}
     return out
 
 
@@ -84,27 +91,14 @@ def deflection_level(problem, prediction):
     y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds 20 % of
     its peak; None without a deflection channel.  A load change and a change of the whole
     track's stiffness both scale it, and nothing else in a deflection recording tells them apart."""
-    rows, ys = [], []
-    for c in range(problem.n_channels):
-        if not problem.quantities[c].endswith("deflection_mm"):
-            continue
-        m = prediction[c]
-        peak = float(np.max(np.abs(m))) or 1.0
-        sel = problem.usable[c] & (np.abs(m) > 0.2 * peak)
-        if sel.sum() < 8:
-            continue
-        rows.append(m[sel])
-        ys.append(problem.y[c][sel])
-    if not rows:
+    parts = list(_loaded_samples(problem, prediction))
+    if not parts:
         return None
-    n = sum(len(r) for r in rows)
-    X = np.zeros((n, 1 + len(rows)))
-    k = 0
-    for i, r in enumerate(rows):
-        X[k:k + len(r), 0] = r
-        X[k:k + len(r), 1 + i] = 1.0
-        k += len(r)
-    sol, *_ = np.linalg.lstsq(X, np.concatenate(ys), rcond=None)
+    m = np.concatenate([mc[sel] for _, mc, sel in parts])
+    which = np.concatenate([np.full(sel.sum(), i) for i, (_, _, sel) in enumerate(parts)])
+    X = np.column_stack([m, which[:, None] == np.arange(len(parts))[None, :]]).astype(float)
+    y = np.concatenate([problem.y[c][sel] for c, _, sel in parts])
+    sol, *_ = np.linalg.lstsq(X, y, rcond=None)
     return float(sol[0])
 
 
