@@ -256,18 +256,37 @@ class _Coo:
         self.c.append(np.tile(dofs, len(dofs)))
         self.v.append(np.asarray(mat, dtype=float).ravel())
 
-    def spring(self, i, j, k):
-        """Spring k between DOF i and DOF j (j = -1: ground)."""
-        if k == 0.0:
-            return
-        if j < 0:
-            self.block([i], [[k]])
-        else:
-            self.block([i, j], [[k, -k], [-k, k]])
+    def blocks(self, dofs, mat):
+        """The same element matrix ``mat`` (m, m) at every row of ``dofs`` (n_el, m): what a loop
+        of ``block`` over the elements gives, in one step."""
+        dofs = np.asarray(dofs)
+        n, m = dofs.shape
+        self.r.append(np.repeat(dofs, m, axis=1).ravel())
+        self.c.append(np.tile(dofs, (1, m)).ravel())
+        self.v.append(np.tile(np.asarray(mat, dtype=float).ravel(), n))
 
-    def mass(self, i, m):
-        if m != 0.0:
-            self.block([i], [[m]])
+    def springs(self, i, j, k):
+        """Springs k between DOFs i and j (j = -1: ground), one per entry of the arrays; zero
+        springs skipped.  A spring between i and j adds [[k, -k], [-k, k]] to rows and columns
+        (i, j); one to ground adds k at (i, i)."""
+        i = np.asarray(i)
+        j, k = np.broadcast_to(j, i.shape), np.broadcast_to(np.asarray(k, dtype=float), i.shape)
+        keep = k != 0.0
+        i, j, k = i[keep], j[keep], k[keep]
+        g = j < 0
+        if g.any():
+            self.r.append(i[g])
+            self.c.append(i[g])
+            self.v.append(k[g])
+        i, j, k = i[~g], j[~g], k[~g]
+        if len(k):
+            self.r.append(np.concatenate([i, i, j, j]))
+            self.c.append(np.concatenate([i, j, i, j]))
+            self.v.append(np.concatenate([k, -k, -k, k]))
+
+    def masses(self, i, m):
+        """Lumped masses m at DOFs i (on the diagonal, like springs to ground)."""
+        self.springs(i, -1, m)
 
     def matrix(self, n):
         if not self.r:
@@ -289,43 +308,39 @@ def assemble_track(track: Track) -> TrackModel:
     r = track.rail
     phi = elements.shear_parameter(r.EI_Nm2, r.shear_stiffness_N, L) if track.beam == "timoshenko" else 0.0
     ce = r.damping_alpha_per_s * me + r.damping_beta_s * ke
-    for e in range(n_el):
-        d = [w[e], th[e], w[e + 1], th[e + 1]]
-        Kc.block(d, ke)
-        Mc.block(d, me)
-        if np.any(ce):
-            Cc.block(d, ce)
+    # element e joins nodes e and e + 1: DOFs (w_e, theta_e, w_e+1, theta_e+1), the same matrices
+    el_dofs = np.column_stack([w[:-1], th[:-1], w[1:], th[1:]])
+    Kc.blocks(el_dofs, ke)
+    Mc.blocks(el_dofs, me)
+    if np.any(ce):
+        Cc.blocks(el_dofs, ce)
     gaps = dict(top=[], bottom=[], k=[], c=[], m=[], sleeper=[])
     if track.foundation == "winkler":
         kf = elements.consistent_foundation(track.winkler_modulus_N_per_m2, L, phi)
         cf = elements.consistent_foundation(track.winkler_damping_Ns_per_m2, L, phi)
-        for e in range(n_el):
-            d = [w[e], th[e], w[e + 1], th[e + 1]]
-            Kc.block(d, kf)
-            if track.winkler_damping_Ns_per_m2:
-                Cc.block(d, cf)
+        Kc.blocks(el_dofs, kf)
+        if track.winkler_damping_Ns_per_m2:
+            Cc.blocks(el_dofs, cf)
     else:
         sup = supports(track)
-        for k in range(track.n_sleepers):
-            rail = w[k * epb]
-            below_pad = s_dof[k]                       # -1: pad to ground
-            Kc.spring(rail, below_pad, sup.pad_k[k])
-            Cc.spring(rail, below_pad, sup.pad_c[k])
-            if below_pad < 0:
-                continue
-            Mc.mass(below_pad, sup.sleeper_m[k])
-            below_ballast = b_dof[k]
-            if sup.ballast_mode[k] == 0:
-                Kc.spring(below_pad, below_ballast, sup.ballast_k[k])
-                Cc.spring(below_pad, below_ballast, sup.ballast_c[k])
-            elif sup.ballast_mode[k] == 2:
-                for key, val in (("top", below_pad), ("bottom", below_ballast), ("k", sup.ballast_k[k]),
-                                 ("c", sup.ballast_c[k]), ("m", sup.gap_m[k]), ("sleeper", k + 1)):
-                    gaps[key].append(val)
-            if below_ballast >= 0:
-                Mc.mass(below_ballast, sup.ballast_m[k])
-                Kc.spring(below_ballast, -1, sup.subgrade_k[k])
-                Cc.spring(below_ballast, -1, sup.subgrade_c[k])
+        rail = w[np.arange(track.n_sleepers) * epb]    # the rail node above each sleeper
+        below_pad = np.asarray(s_dof)                  # the sleeper's DOF; -1: pad to ground
+        below_ballast = np.asarray(b_dof)              # the ballast mass's DOF; -1: none
+        Kc.springs(rail, below_pad, sup.pad_k)
+        Cc.springs(rail, below_pad, sup.pad_c)
+        sl = below_pad >= 0                            # sleepers that are masses of their own
+        Mc.masses(below_pad[sl], sup.sleeper_m[sl])
+        linear = sl & (sup.ballast_mode == 0)
+        Kc.springs(below_pad[linear], below_ballast[linear], sup.ballast_k[linear])
+        Cc.springs(below_pad[linear], below_ballast[linear], sup.ballast_c[linear])
+        for k in np.flatnonzero(sl & (sup.ballast_mode == 2)):     # ballast gap elements
+            for key, val in (("top", below_pad[k]), ("bottom", below_ballast[k]), ("k", sup.ballast_k[k]),
+                             ("c", sup.ballast_c[k]), ("m", sup.gap_m[k]), ("sleeper", k + 1)):
+                gaps[key].append(val)
+        bal = sl & (below_ballast >= 0)
+        Mc.masses(below_ballast[bal], sup.ballast_m[bal])
+        Kc.springs(below_ballast[bal], -1, sup.subgrade_k[bal])
+        Cc.springs(below_ballast[bal], -1, sup.subgrade_c[bal])
     end = None
     if track.end_treatment == "semi_infinite":
         from railedu.ends import end_model
