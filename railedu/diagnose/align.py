@@ -16,6 +16,7 @@ one position only the speed and the layout scale together and the believed layou
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.signal import butter, find_peaks, sosfiltfilt
@@ -65,11 +66,27 @@ class KinematicFit:
         return (-self.B + np.sqrt(max(disc, 0.0))) / (2 * self.C)
 
 
+@lru_cache(maxsize=64)
+def _butterworth(order: int, cutoff_hz: float, fs_hz: float) -> np.ndarray:
+    return butter(order, cutoff_hz, fs=fs_hz, output="sos")
+
+
 def lowpass(y: np.ndarray, cutoff_hz: float, fs_hz: float, order: int = 4) -> np.ndarray:
     """Zero-phase Butterworth low-pass along the last axis."""
-    cutoff = min(cutoff_hz, 0.45 * fs_hz)
-    sos = butter(order, cutoff, fs=fs_hz, output="sos")
-    return sosfiltfilt(sos, y, axis=-1)
+    cutoff = min(float(cutoff_hz), 0.45 * float(fs_hz))
+    return sosfiltfilt(_butterworth(order, cutoff, float(fs_hz)), y, axis=-1)
+
+
+def lowpass_channels(y: np.ndarray, cutoffs_hz, fs_hz: float) -> np.ndarray:
+    """``lowpass`` of every row of y (n_c, n_t) at its own cut-off, rows that share one filtered
+    together."""
+    y = np.asarray(y, float)
+    out = np.empty_like(y)
+    cut = np.asarray(cutoffs_hz, float)
+    for f in np.unique(cut):
+        rows = np.flatnonzero(cut == f)
+        out[rows] = lowpass(y[rows], f, fs_hz)
+    return out
 
 
 def bump_signal(quantity: str, y: np.ndarray, fs_hz: float, offset: float) -> np.ndarray:

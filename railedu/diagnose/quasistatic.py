@@ -115,9 +115,17 @@ def _outer_sparse(e):
 
 
 def _line(U, dofs, N, loads):
-    """sum_j P_j N_j . U[dofs_j] for every time: (n_c, n_t) from U (n_dof, n_c)."""
-    vals = U[dofs]                      # (n_t, n_w, 4, n_c)
-    return np.einsum("twa,twac,w->ct", N, vals, loads)
+    """sum_j P_j N_j . U[dofs_j] for every time: (n_c, n_t) from U (n_dof, n_c).
+
+    dofs, N (n_t, n_w, 4): each wheel's element DOFs and shape-function values; one channel at
+    a time, so that no (n_t, n_w, 4, n_c) array is gathered."""
+    n_t = N.shape[0]
+    W = (N * np.asarray(loads, float)[None, :, None]).reshape(n_t, -1)
+    D = dofs.reshape(n_t, -1)
+    out = np.empty((U.shape[1], n_t))
+    for c in range(U.shape[1]):
+        out[c] = np.einsum("tk,tk->t", W, U[D, c])
+    return out
 
 
 def deflection_m(il: InfluenceLines, x_wheel: np.ndarray, loads_N: np.ndarray) -> np.ndarray:
