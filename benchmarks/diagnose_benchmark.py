@@ -32,7 +32,8 @@ from railedu.diagnose.synth import EFFECTS  # noqa: E402
 SINGLE_SEEDS = (101, 202, 303)
 PAIRS = (("unsupported_sleeper", "wheel_flat"), ("soft_spot", "speed_change"), ("pad_stiffness", "rail_corrugation"),
          ("unsupported_sleeper_gap", "vehicle_load"), ("sensor_clipping", "unsupported_sleeper"),
-         ("speed_change", "wheel_flat"), ("soft_spot", "rail_corrugation"), ("vehicle_layout", "unsupported_sleeper"))
+         ("speed_change", "wheel_flat"), ("soft_spot", "rail_corrugation"), ("vehicle_layout", "unsupported_sleeper"),
+         ("sensor_gain", "unsupported_sleeper"))
 NULL_SEEDS = tuple(range(500, 520))
 CALIBRATION_SEEDS = tuple(range(900, 1000))
 #: Single-effect tracks for the later rounds' null distribution (not benchmark cases either).
@@ -93,6 +94,12 @@ def parameter_errors(truth, found):
             errs[e + ".amplitude_mm"] = _rel(fp["amplitude_mm"], tp["amplitude_mm"])
         elif e == "sensor_clipping":
             errs[e + ".limit"] = _rel(fp["limit"], tp["limit"])
+        elif e == "sensor_gain":
+            # with two sensors the recording shows their ratio: the gain is compared where the
+            # channel is the right one (the other one is then named in cannot_tell_apart)
+            loc["sensor_gain.channel_correct"] = int(fp["channel"] == tp["channel"])
+            if fp["channel"] == tp["channel"]:
+                errs[e + ".gain"] = _rel(fp["gain"], tp["gain"])
         elif e == "vehicle_mismatch":
             if "load_factor" in tp and "load_factor" in fp:
                 errs[e + ".load_factor"] = _rel(fp["load_factor"], tp["load_factor"])
@@ -227,6 +234,10 @@ def table(results) -> str:
         m, lo, hi = boot_median([r.get(key, float("nan")) for r in group])
         target = ">= 70 %" if key == "excess_reduction_by_findings" and group is effect_cases else "(information)"
         rows.append(f"| {label} | {100 * m:.0f} % | {100 * lo:.0f}-{100 * hi:.0f} % | {target} |")
+    gains = [r["localisation"]["sensor_gain.channel_correct"] for r in results
+             if "sensor_gain.channel_correct" in r["localisation"]]
+    rows.append(f"| sensor gain found on the faulty channel (else on the other, named as the alternative) | "
+                f"{sum(gains)}/{len(gains)} | | (information) |")
     loads = [r for r in results if "vehicle_load" in r["effects"]]
     for label, group in (("axle-load cases", loads), ("null cases", nulls)):
         k = sum(bool(r.get("level_named")) for r in group)

@@ -65,6 +65,23 @@ def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
     assert f.parameters["limit"] == pytest.approx(truth["limit"], rel=1e-4)   # the limit is in the data itself
 
 
+def test_a_miscalibrated_sensor_is_reported_as_a_sensor_fault_not_as_physics():
+    """A rail deflection sensor with a wrong gain, on a generated track with scatter: the finding is
+    that sensor fault and nothing else.  With two deflection sensors the recording shows their ratio,
+    so the gain is either found on the faulty channel (then within 30 %, the benchmark's target) or
+    on the other one, and then the faulty one must be named as the alternative."""
+    case = generate(41, ("sensor_gain",))
+    truth = case.truth["effects"][0]["parameters"]
+    rep = diagnose(case.recording, case.scenario)
+    assert rep.effects == ["sensor_gain"]
+    f = rep.findings[0]
+    if f.parameters["channel"] == truth["channel"]:
+        assert f.parameters["gain"] == pytest.approx(truth["gain"], rel=0.3)
+    else:
+        assert any(a["alternative_parameters"].get("channel") == truth["channel"] for a in rep.cannot_tell_apart)
+    assert "sensor fault" in rep.summary()
+
+
 def test_widget_moves_the_model_line(unsupported):
     from railedu.diagnose.engine import baseline
     from railedu.diagnose.problem import build_problem

@@ -35,6 +35,20 @@ def test_offset_and_frozen_samples_are_reported_not_fitted():
     assert c.dropout_samples >= 50 and not usable[2000:2050].any()
 
 
+def test_an_inverted_deflection_sensor_is_found_and_only_a_deflection_one():
+    """Deflection is positive downward; a sensor wired the other way round reads the bumps negative.
+    The check reverses it, with its offset and noise exactly those of the reversed channel."""
+    y = _bumps() + 0.3
+    c, _ = sensors.check_channel("rail_deflection_mm@1.00", -y)
+    assert c.inverted and "upward positive" in c.note()
+    assert c.offset == pytest.approx(0.3, abs=0.01)     # of the reversed channel (noise 0.005, 200 samples)
+    assert not sensors.check_channel("rail_deflection_mm@1.00", y)[0].inverted
+    # an accelerometer has no model-free sign; a dead deflection channel (noise only) is not inverted
+    assert not sensors.check_channel("rail_acceleration_ms2@1.00", -y)[0].inverted
+    noise = 0.005 * np.random.default_rng(1).standard_normal(4000)
+    assert not sensors.check_channel("sleeper_deflection_mm@1.00", noise)[0].inverted
+
+
 def test_kinematics_recover_speed_and_acceleration_from_passage_times():
     # first axle x1(t) = 2 + 25 t - 0.6 t^2 (braking at 1.2 m/s^2); axles 0, 2.5, 17, 19.5 m behind
     offsets = np.array([0.0, 2.5, 17.0, 19.5])
@@ -230,7 +244,7 @@ def test_kinematics_time_the_axles_with_deflection_bumps_not_acceleration_peaks(
     assert fit_kinematics(only, offsets).speed_at(0.0) == pytest.approx(v, rel=1e-9)
 
 
-def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False, vehicle=None):
+def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False, vehicle=None, sensors_=None):
     """Two rail deflection sensors (and a rail accelerometer at the first), a wagon (or ``vehicle``)
     on ``track`` with ``irregularity``, noise 3 um (0.5 m/s^2); and the believed scenario (the preset
     track, Euler-Bernoulli rail, the preset wagon, no irregularity)."""
@@ -239,7 +253,7 @@ def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False,
     from railedu.recording import add_noise, band_limit, resample
     from railedu.scenario import Scenario, Sensor, SolverSettings
     from railedu.solver import simulate
-    sensors_ = (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6))
+    sensors_ = sensors_ or (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6))
     if acceleration:
         sensors_ += (Sensor("rail_acceleration_ms2", 17.4),)
     believed = Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
@@ -369,6 +383,10 @@ def test_the_joint_refit_takes_out_exactly_the_one_effect():
     heavier = replace(heavy, scenario=replace(heavy.scenario, vehicle=scaled_vehicle(sc.vehicle, 1.3)))
     assert without(heavier, m3, heavy) is None
     assert without(heavy, m3, heavy) == m3
+    # a sensor gain set by a finding is taken out alone
+    m4 = replace(m3, gains=((1, 1.3),))
+    assert without(m4, m3, m4) == m3
+    assert without(m4, m0, m1).gains == ((1, 1.3),)
 
 
 def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
@@ -429,3 +447,69 @@ def test_a_layout_whose_bogie_axles_pass_as_one_bump_is_still_found():
     # the waveforms of two sensor positions, 3 um noise: 2 % (measured 0.0 % and 0.01 %)
     assert f.parameters["axle_spacing_m"] == pytest.approx(1.8, rel=0.02)
     assert f.parameters["bogie_centres_m"] == pytest.approx(10.0, rel=0.02)
+
+
+def test_an_inverted_sensor_leaves_the_problem_as_if_it_were_mounted_right():
+    """The reversed channel is used reversed: the analysis data are those of the correct recording."""
+    from dataclasses import replace
+    from railedu.diagnose.problem import build_problem
+    rec, believed = _recording_of(presets.zakeri2020_track())
+    flipped = np.array(rec.data, float)
+    flipped[1] = -flipped[1]
+    right, wrong = build_problem(rec, believed), build_problem(replace(rec, data=flipped), believed)
+    assert [c.inverted for c in wrong.checks] == [False, True]
+    np.testing.assert_allclose(wrong.y, right.y, rtol=0, atol=1e-12)
+
+
+def test_a_sensor_with_a_wrong_gain_is_a_sensor_fault_not_track_physics():
+    """The second of two rail deflection sensors reads 1.3 times the deflection (a wrong calibration
+    constant) on the believed track itself.  The one finding is that sensor's gain, within 3 % (the
+    model's deflection level, prior 15 %, trades with it a little), and no track effect is found."""
+    from dataclasses import replace
+    from railedu.diagnose import diagnose
+    rec, believed = _recording_of(presets.zakeri2020_track())
+    data = np.array(rec.data, float)
+    data[1] *= 1.3
+    rep = diagnose(replace(rec, data=data), believed)
+    assert rep.effects == ["sensor_gain"]
+    f = rep.findings[0]
+    assert f.parameters["channel"] == rec.channels[1]
+    assert f.parameters["gain"] == pytest.approx(1.3, rel=0.03)
+    assert f.intervals["gain"][0] <= f.parameters["gain"] <= f.intervals["gain"][1]
+    assert "sensor fault" in rep.summary()
+
+
+def test_the_pad_compression_under_a_sensor_sleeper_is_read_off_rail_minus_sleeper_deflection():
+    """Pads three times as stiff as believed, a rail and a sleeper deflection sensor over sleeper 30:
+    the measured compression over the believed model's is the ratio of the two tracks' quasi-static
+    influence values for a wheel over that sleeper (below 1/3 x 1.25: a stiffer pad also draws more
+    of the load onto its sleeper), to 10 % (four axles, 110 km/h dynamics, 3 um noise on a
+    compression of about 0.1 mm).  Outside 0.6-1.6 the report names "this pad or all pads"."""
+    from dataclasses import replace
+    from railedu.diagnose import engine, quasistatic
+    from railedu.diagnose.localise import pad_compression
+    from railedu.diagnose.problem import build_problem
+    from railedu.diagnose.report import _pad_ambiguities
+    from railedu.scenario import Sensor
+    from railedu.track import Defect
+    track = presets.zakeri2020_track()
+    stiff = replace(track, defects=(Defect("pad_stiffness", sleeper=None, factor=3.0),))
+    here = (Sensor("rail_deflection_mm", 17.4), Sensor("sleeper_deflection_mm", 17.4),
+            Sensor("rail_deflection_mm", 18.6))
+    rec, believed = _recording_of(stiff, sensors_=here)
+    problem = build_problem(rec, believed)
+    _, state = engine.baseline(problem)
+    c = pad_compression(problem, state.full)
+    assert set(c) == {30}
+    quantities, xs = ("rail_deflection_mm", "sleeper_deflection_mm"), np.array([17.4, 17.4])
+
+    def compression(tr):
+        y = quasistatic.channel_values(quasistatic.influence_lines(tr, quantities, xs), np.array([[17.4]]),
+                                       np.array([1e5]), 1e-3)
+        return float(y[0, 0] - y[1, 0])
+    expected = compression(stiff) / compression(track)
+    assert 1 / 3 < expected < 1.25 / 3
+    assert c[30] == pytest.approx(expected, rel=0.1)
+    named = _pad_ambiguities(c)
+    assert len(named) == 1 and "sleeper 30" in named[0]["finding"] and "every pad" in named[0]["alternative"]
+    assert _pad_ambiguities({30: 1.1}) == []

@@ -22,7 +22,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from railedu.diagnose import crossval, dynamic, hypotheses as H, joint, layout
+from railedu.diagnose import crossval, dynamic, gain, hypotheses as H, joint, layout
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
@@ -65,8 +65,12 @@ CATALOGUE = (
                  dynamic.fit_wheel_flat),
     H.Hypothesis("rail_corrugation", "rail_corrugation", 1,
                  "the rail head is corrugated (a periodic irregularity)", dynamic.fit_corrugation),
+    H.Hypothesis("sensor_gain", "sensor_gain", 1,
+                 "a sensor's gain is off: it reads a fixed multiple of the motion it measures", gain.fit_sensor_gain),
 )
 
+GAIN_CHECK = ("a calibration of the sensor against a known displacement, or a second sensor of the same "
+              "kind at the same place")
 #: Pairs that some channel sets cannot separate, and the sensor that would.
 CONFUSABLE = {
     frozenset({"pad_stiffness", "vehicle_load"}): "a sleeper deflection sensor next to a rail deflection sensor "
@@ -78,6 +82,9 @@ CONFUSABLE = {
     frozenset({"vehicle_load", "soft_spot"}): "a second deflection sensor a few metres away (a load change shows "
                                               "everywhere, a soft spot only locally)",
     frozenset({"vehicle_load", "unsupported_sleeper"}): "a second deflection sensor a few metres away",
+    frozenset({"sensor_gain", "unsupported_sleeper"}): GAIN_CHECK,
+    frozenset({"sensor_gain", "soft_spot"}): GAIN_CHECK,
+    frozenset({"sensor_gain", "pad_stiffness"}): GAIN_CHECK,
 }
 
 
@@ -211,6 +218,19 @@ def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, ro
     return choice[:3], choice[3]
 
 
+def _gain_ambiguities(fitter, cand, dbic, threshold) -> list:
+    """Another deflection sensor whose gain explains the mismatch beyond the threshold as well:
+    the recording shows the sensors' ratio, not which one is off (railedu.diagnose.gain)."""
+    p = cand.parameters
+    return [{"finding": f"sensor_gain ({p['channel']} reads {p['gain']:.3g} times the deflection)",
+             "alternative": f"sensor_gain ({alt['channel']} reads {alt['gain']:.3g} times the deflection)",
+             "alternative_parameters": alt,
+             "delta_bic_gap": round(float(dbic - alt["delta_bic"]), 1),
+             "sensor_that_would_settle_it": f"a calibration of {cand.parameters['channel']} and {alt['channel']} "
+                                            "against a known displacement, or a third deflection sensor"}
+            for alt in gain.alternatives(fitter, cand, threshold)]
+
+
 def _threshold(key, threshold, round_=0):
     """The acceptance threshold of a hypothesis: its own where calibration gave one.
 
@@ -290,6 +310,8 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                                             "alternative_parameters": c2.parameters,
                                             "delta_bic_gap": round(float(dbic - d2), 1),
                                             "sensor_that_would_settle_it": CONFUSABLE[pair]})
+                if hyp.key == "sensor_gain":
+                    ambiguities += _gain_ambiguities(f, c, dbic_full, _threshold(hyp.key, threshold, round_))
                 break
             if found:
                 break

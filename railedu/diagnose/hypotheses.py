@@ -18,6 +18,8 @@ rail_corrugation       r(x) = a sin(2 pi x / l) + b cos(2 pi x / l)  wavelength 
                                                                     amplitude <= 0.5 mm
 sensor_clipping        (railedu.diagnose.sensors: clipped samples   channel, limit
                        are excluded from every fit)
+sensor_gain            one deflection channel of the model times g  channel; gain 0.2-5, not
+                       (railedu.diagnose.gain)                      within 10 % of 1
 =====================  ===========================================  ==============================
 
 Signature tests say where an effect would show, before it is fitted: a support defect

@@ -11,8 +11,8 @@ whole model falls, on the channels that hypothesis is judged on in the search; t
 evidence stays the one it was accepted with, its Delta BIC given all the other findings is
 added to its notes, and its RMS reduction is then measured against the final model without it.
 
-Only effects that live in the track, the wheels or the axle load are refitted; the speed and
-the axle layout are tied to the train's timing, which realignment already refits.
+Only effects that live in the track, the wheels, the axle load or a sensor's gain are refitted;
+the speed and the axle layout are tied to the train's timing, which realignment already refits.
 """
 from __future__ import annotations
 
@@ -21,15 +21,16 @@ from dataclasses import replace
 from railedu.diagnose.fit import State
 from railedu.diagnose.problem import predict_full, predict_qs
 
-REFIT = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "wheel_flat", "rail_corrugation", "vehicle_load")
+REFIT = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "wheel_flat", "rail_corrugation", "vehicle_load",
+         "sensor_gain")
 
 
 def without(model, before, with_effect):
     """``model`` with the change that turned ``before`` into ``with_effect`` taken out.
 
     The change is read off the two models: the defects and wheel flats that were added, the
-    corrugation that was set, the vehicle that was replaced.  None when the change cannot be
-    separated (the vehicle was replaced again by a later effect)."""
+    corrugation that was set, the sensor gains that were set, the vehicle that was replaced.
+    None when the change cannot be separated (the vehicle was replaced again by a later effect)."""
     out = model
     tb, tw = before.scenario.track, with_effect.scenario.track
     added = [d for d in tw.defects if d not in tb.defects]
@@ -42,6 +43,8 @@ def without(model, before, with_effect):
         out = replace(out, flats=tuple(f for f in out.flats if f not in flats))
     if with_effect.corrugation != before.corrugation:
         out = replace(out, corrugation=before.corrugation)
+    if with_effect.gains != before.gains:
+        out = replace(out, gains=before.gains)
     if with_effect.scenario.vehicle != before.scenario.vehicle:
         if model.scenario.vehicle != with_effect.scenario.vehicle:
             return None

@@ -12,6 +12,8 @@ sleeper), in frequency (which band) and against load (linear or not).
   samples where m exceeds 20 % of its peak; nonlinearity = b / (a + b) (a gap that closes
   under load, or lost contact, makes it large).  ``deflection_level``: one gain for all
   deflection channels together (load or whole-track stiffness, which deflections cannot separate).
+* pads: where a rail and a sleeper deflection sensor stand at one place, the measured pad
+  compression (rail minus sleeper deflection) over the model's, ``pad_compression``.
 """
 from __future__ import annotations
 
@@ -100,6 +102,37 @@ def deflection_level(problem, prediction):
     y = np.concatenate([problem.y[c][sel] for c, _, sel in parts])
     sol, *_ = np.linalg.lstsq(X, y, rcond=None)
     return float(sol[0])
+
+
+#: Rail and sleeper deflection sensors this close [m] measure the same sleeper's pad compression.
+SAME_PLACE_M = 0.05
+#: Outside this range the pad compression under a sensor sleeper is reported (cannot_tell_apart):
+#: the generator's pads scatter by +-25 % (0.8-1.33 in compression) and the believed rail misses
+#: some shear deflection; see docs/diagnosis.md for the healthy tracks' values.
+PAD_COMPRESSION_RANGE = (0.6, 1.6)
+
+
+def pad_compression(problem, prediction) -> dict:
+    """{sleeper: c}: the measured rail minus sleeper deflection where a rail and a sleeper
+    deflection sensor stand at the same place (the compression of that sleeper's pad), over the
+    model's, y_r - y_s = c (m_r - m_s) + o, over the samples where the model's compression
+    exceeds 20 % of its peak.  A pad k times as stiff as believed gives c ~ 1 / k."""
+    a = problem.scenario.track.sleeper_spacing_m
+    out = {}
+    for s, qs in enumerate(problem.quantities):
+        if qs != "sleeper_deflection_mm":
+            continue
+        for r, qr in enumerate(problem.quantities):
+            if qr == "rail_deflection_mm" and abs(problem.x_m[r] - problem.x_m[s]) <= SAME_PLACE_M:
+                m = prediction[r] - prediction[s]
+                sel = problem.usable[r] & problem.usable[s] & (np.abs(m) > 0.2 * (float(np.max(np.abs(m))) or 1.0))
+                if sel.sum() < 8:
+                    continue
+                X = np.column_stack([m[sel], np.ones(sel.sum())])
+                (c, _), *_ = np.linalg.lstsq(X, (problem.y[r] - problem.y[s])[sel], rcond=None)
+                out[int(round(problem.x_m[s] / a)) + 1] = round(float(c), 3)
+                break
+    return out
 
 
 def localise(problem, scorer, model, prediction) -> dict:

@@ -29,8 +29,8 @@ from railedu.solver import default_duration_s
 from railedu.vehicle import vehicle_model
 
 from railedu.diagnose import quasistatic
-from railedu.diagnose.align import KinematicFit, detect_passages, fit_kinematics, lowpass
-from railedu.diagnose.sensors import check_sensors
+from railedu.diagnose.align import KinematicFit, detect_passages, fit_kinematics, lowpass, lowpass_channels
+from railedu.diagnose.sensors import check_sensors, corrected
 
 DEFLECTION_BAND_HZ = 150.0
 ACCELERATION_BAND_HZ = 600.0
@@ -132,6 +132,7 @@ def build_problem(recording, scenario: Scenario, kin: KinematicFit | None = None
     sensors = tuple(Sensor(q, float(x)) for q, x in zip(quantities, xs))
     sc = replace(scenario, sensors=sensors)
     checks, usable = check_sensors(recording)
+    recording = corrected(recording, checks)     # inverted deflection sensors, reported in the checks
     fs = 1.0 / recording.dt_s
     cut = np.array([analysis_cutoff_hz(q, fs) for q in quantities])
     offsets = np.array([c.offset for c in checks])
@@ -202,12 +203,21 @@ class Model:
     kin: (A, B, C) of x_1(t_rec) = A + B t + C t^2 [m, m/s, m/s^2];
     flats: (wheel, depth_mm, length_mm, impact_x_m) per wheel flat, placed by where it
     strikes the rail (the phase follows from the simulated window);
-    corrugation: (wavelength_m, sine_mm, cosine_mm) of r(x) = a sin(2 pi x / l) + b cos(2 pi x / l), or None.
+    corrugation: (wavelength_m, sine_mm, cosine_mm) of r(x) = a sin(2 pi x / l) + b cos(2 pi x / l), or None;
+    gains: (channel index, gain) per sensor that reads ``gain`` times the motion it measures
+    (a miscalibrated sensor, railedu.diagnose.gain); both forward models apply it.
     """
     scenario: Scenario
     kin: tuple
     flats: tuple = ()
     corrugation: tuple | None = None
+    gains: tuple = ()
+
+
+def _with_gains(model: Model, y: np.ndarray) -> np.ndarray:
+    for c, g in model.gains:
+        y[c] *= g
+    return y
 
 
 def model_window(problem: Problem, model: Model):
@@ -261,7 +271,7 @@ def predict_full(problem: Problem, model: Model) -> np.ndarray:
     for c, name in enumerate(res.channels):
         y = lowpass(res.channel(name), problem.cutoff_hz[c], fs)
         out[c] = np.interp(problem.t_s - t0, res.time_s, y)
-    return out
+    return _with_gains(model, out)
 
 
 def irregularity_for(model: Model, motion: Motion, sign: float):
@@ -305,4 +315,4 @@ def predict_qs(problem: Problem, model: Model, il=None) -> np.ndarray:
     dt = problem.recording.dt_s
     y = quasistatic.channel_values(il, xw, vm.static_wheel_load_N, dt)
     fs = 1.0 / dt
-    return np.array([lowpass(yc, f, fs) for yc, f in zip(y, problem.cutoff_hz)])
+    return _with_gains(model, lowpass_channels(y, problem.cutoff_hz, fs))

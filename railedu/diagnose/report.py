@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from railedu.diagnose.localise import DEFLECTION_LEVEL_RANGE, deflection_level, localise
+from railedu.diagnose.localise import (DEFLECTION_LEVEL_RANGE, PAD_COMPRESSION_RANGE, deflection_level,
+                                       localise, pad_compression)
 from railedu.diagnose.select import with_discrepancy
 from railedu.vehicle import vehicle_model
 
@@ -41,6 +42,8 @@ EXPLAIN = {
     "sensor_clipping": "the sensor {channel} saturates at {limit}: those samples are left out; this is a sensor "
                        "fault, not track physics",
     "vehicle_mismatch": "the vehicle is not the believed one: {detail}",
+    "sensor_gain": "the sensor {channel} reads {gain} times the deflection the other sensors and the model imply "
+                   "(its gain or calibration is off); this is a sensor fault, not track physics",
 }
 
 
@@ -92,7 +95,8 @@ class Report:
                 "findings": [f.to_dict() for f in self.findings], "alignment": self.alignment,
                 "sensor_checks": [{"channel": c.channel, "note": c.note(), "offset": round(c.offset, 6),
                                    "drift": round(c.drift, 6), "clipped_samples": c.clipped_samples,
-                                   "dropout_samples": c.dropout_samples} for c in self.sensor_checks],
+                                   "dropout_samples": c.dropout_samples, "inverted": c.inverted}
+                                  for c in self.sensor_checks],
                 "localisation": loc, "cannot_tell_apart": list(self.cannot_tell_apart),
                 "search_log": list(self.search_log), "accept_delta_bic": self.threshold,
                 "runtime_s": round(self.runtime_s, 2)}
@@ -208,6 +212,8 @@ def _where(problem, cand):
         x = 0.5 * (p["from_sleeper"] + p["to_sleeper"] - 2) * a
     elif cand.effect == "wheel_flat":
         x = float(cand.structure[1])
+    elif cand.effect == "sensor_gain":
+        x = float(problem.x_m[cand.structure])
     else:
         return {"x_m": [round(float(problem.x_m.min()), 2), round(float(problem.x_m.max()), 2)],
                 "t_s": [round(float(problem.t_s[0]), 4), round(float(problem.t_s[-1]), 4)]}
@@ -223,6 +229,24 @@ def _explain(effect, params):
         return EXPLAIN[effect].format(**p)
     except (KeyError, IndexError):
         return effect
+
+
+def _pad_ambiguities(pads: dict) -> list:
+    """A pad compression outside PAD_COMPRESSION_RANGE under a sensor sleeper, no pad finding:
+    one pad or all of them (one sleeper's pads scatter by +-25 %, so one pad cannot tell)."""
+    out = []
+    for k, c in pads.items():
+        if c > 0 and not PAD_COMPRESSION_RANGE[0] <= c <= PAD_COMPRESSION_RANGE[1]:
+            word = f"{1 / c:.2f} times as stiff" if c < 1 else f"{c:.2f} times as soft"
+            out.append({"finding": f"the pad under sleeper {k} is about {word} as believed (its compression, rail "
+                                   f"minus sleeper deflection, is {c:.2f} times the model's)",
+                        "alternative": "every pad so (pad_stiffness): one pad's own scatter and a change of all "
+                                       "pads look alike under one sleeper",
+                        "alternative_parameters": {"sleeper": k, "pad_compression": c},
+                        "delta_bic_gap": 0.0,
+                        "sensor_that_would_settle_it": "a sleeper deflection sensor under another sleeper, next "
+                                                       "to a rail deflection sensor"})
+    return out
 
 
 def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s, n_full, threshold,
@@ -278,6 +302,10 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                             "delta_bic_gap": 0.0,
                             "sensor_that_would_settle_it": "a wheel-load measuring site (strain gauges on the rail "
                                                            "web between two sleepers)"})
+    pads = pad_compression(problem, final.full)
+    loc["pad_compression"] = {str(k): v for k, v in pads.items()}
+    if "pad_stiffness" not in {f.effect for f in findings}:
+        ambiguities += _pad_ambiguities(pads)
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
     after = with_discrepancy(scorer, problem, final.full)

@@ -39,7 +39,7 @@ import numpy as np
 
 from railedu.vehicle import vehicle_model
 from railedu.diagnose import quasistatic
-from railedu.diagnose.align import lowpass
+from railedu.diagnose.align import lowpass_channels
 
 #: Prior standard deviations of the discrepancy terms (log factors are natural logs).
 PRIOR = {"support": 0.15, "pad": 0.25, "load": 0.04, "time_s": 0.005, "speed": 0.03, "offset": 1e3, "drift": 1e3,
@@ -54,11 +54,15 @@ ACCEPT_DELTA_BIC = 45.0
 #: common 45).  20 is more than 20 above every one of them (Delta BIC 10 is already "very strong"
 #: evidence).
 ACCEPT_DELTA_BIC_ROUND_ONE = {"soft_spot": 20.0, "unsupported_sleeper": 20.0, "speed_change": 20.0,
-                              "vehicle_layout": 20.0}
+                              "vehicle_layout": 20.0, "sensor_gain": 90.0}
+#: A sensor's gain, every round, from 90: with the model's deflection level free, "sensor A reads too
+#: little" mimics "something local deepens the basin under sensor B" (benchmark 707: an unsupported
+#: sleeper taken for a gain of 0.61 at 67, its own solver Delta BIC 37), and a healthy track gave 46.5
+#: (null-503, gain 1.11); 90 is more than 20 above both.  Gain faults of 25 % and more score 93-192.
 #: Later rounds: the support hypotheses from 30.  With their candidates screened from 5, the false
 #: later-round ones on 40 single-effect tracks (seeds 1100-1139, --calibrate-later 40) scored at most
 #: 7.4 (unsupported sleeper) and 4.1 (soft spot): 30 is more than 20 above, as in round one.
-ACCEPT_DELTA_BIC_LATER = {"soft_spot": 30.0, "unsupported_sleeper": 30.0}
+ACCEPT_DELTA_BIC_LATER = {"soft_spot": 30.0, "unsupported_sleeper": 30.0, "sensor_gain": 90.0}
 SCATTER_REACH_M = 3.0
 #: A channel that the believed model (with its discrepancy terms fitted) leaves with a relative RMS
 #: residual above this is dominated by model-form error (e.g. another simulator's beam theory in
@@ -185,7 +189,7 @@ def _columns(problem, base_model, predict_qs):
         P = np.zeros(vm.n_wheels)
         P[j] = vm.static_wheel_load_N[j]
         y = quasistatic.channel_values(il, xw, P, dt)
-        cols.append(np.array([lowpass(yc, f, fs) for yc, f in zip(y, problem.cutoff_hz)]))
+        cols.append(lowpass_channels(y, problem.cutoff_hz, fs))
         labels.append(f"log-load, axle {j + 1}")
         sig.append(PRIOR["load"])
     # the deflection level of the believed model as a whole (its load, the sensors' gain): one column

@@ -1,4 +1,4 @@
-"""Check the sensors first: clipping, dropouts, offsets and drift.
+"""Check the sensors first: clipping, dropouts, offsets, drift and polarity.
 
 A sensor fault must be reported as such and never explained as track physics, so every
 channel is screened before any model is fitted:
@@ -14,6 +14,12 @@ channel is screened before any model is fitted:
   (the train is normally not over the sensors then); their mean is the offset, their
   difference the drift.  Both are removed from the data shown to the user and are in
   any case free nuisance terms of the fit (railedu.diagnose.select).
+* polarity: a deflection is positive downward (docs/conventions.md), so under a passing
+  train a deflection sensor moves mostly one way, down; the uplift between bogies is a few
+  per cent of the deflection under a wheel.  A deflection channel whose largest upward
+  excursion from its offset is more than ``INVERTED_RATIO`` times its largest downward one
+  (and above ten times the noise) is mounted or wired the other way round: it is reported
+  and used with its sign reversed.  Acceleration channels have no such model-free sign.
 
 The masks say which samples the fit may use: clipped and dropped samples, with a margin
 of ``MASK_MARGIN`` samples, are excluded.
@@ -29,6 +35,8 @@ MIN_DROPOUT_RUN = 8
 TIE_REL = 1e-9
 QUIET_SHARE = 0.05
 MASK_MARGIN = 2
+#: Upward over downward excursion above which a deflection channel reads upward positive.
+INVERTED_RATIO = 2.0
 
 
 @dataclass(frozen=True)
@@ -37,7 +45,9 @@ class ChannelCheck:
 
     offset: baseline at rest; drift: change of the baseline from start to end;
     clip_limits: the values where the channel saturates (empty if none);
-    clipped_samples, dropout_samples: counts; peak: largest |value - offset|.
+    clipped_samples, dropout_samples: counts; peak: largest |value - offset|; inverted: the
+    channel read upward positive and is used with its sign reversed (offset, drift and
+    limits are those of the reversed channel).
     """
     channel: str
     offset: float
@@ -46,6 +56,7 @@ class ChannelCheck:
     clipped_samples: int
     dropout_samples: int
     peak: float
+    inverted: bool = False
 
     @property
     def clipped(self) -> bool:
@@ -53,6 +64,9 @@ class ChannelCheck:
 
     def note(self) -> str:
         parts = []
+        if self.inverted:
+            parts.append("reads upward positive (its deflection under the axles is negative): used with its "
+                         "sign reversed; check how the sensor is mounted and wired")
         if self.clipped:
             lim = ", ".join(f"{v:.4g}" for v in self.clip_limits)
             parts.append(f"clipped at {lim} ({self.clipped_samples} samples)")
@@ -111,8 +125,24 @@ def _grow(mask: np.ndarray, n: int) -> np.ndarray:
     return np.convolve(mask.astype(float), k, mode="same") > 0
 
 
+def reads_upward(name: str, y: np.ndarray) -> bool:
+    """Does a deflection channel read upward positive?  (See the module docstring.)"""
+    if "deflection" not in name:
+        return False
+    n = len(y)
+    q = max(int(QUIET_SHARE * n), 3)
+    z = y - 0.5 * (float(np.median(y[:q])) + float(np.median(y[-q:])))
+    noise = float(np.std(np.diff(z))) / np.sqrt(2.0)
+    down, up = float(np.percentile(z, 99.9)), -float(np.percentile(z, 0.1))
+    return bool(up > 10.0 * noise and up > INVERTED_RATIO * max(down, 0.0))
+
+
 def check_channel(name: str, y: np.ndarray) -> tuple[ChannelCheck, np.ndarray]:
-    """ChannelCheck and the mask of usable samples (True = usable)."""
+    """ChannelCheck and the mask of usable samples (True = usable).  An inverted deflection
+    channel is checked with its sign reversed (``ChannelCheck.inverted``)."""
+    inverted = reads_upward(name, y)
+    if inverted:
+        y = -y
     clipped, limits = clip_mask(y)
     dropped = dropout_mask(y, clipped)
     n = len(y)
@@ -120,16 +150,29 @@ def check_channel(name: str, y: np.ndarray) -> tuple[ChannelCheck, np.ndarray]:
     head, tail = float(np.median(y[:q])), float(np.median(y[-q:]))
     offset = 0.5 * (head + tail)
     peak = float(np.max(np.abs(y - offset)))
-    check = ChannelCheck(name, offset, tail - head, limits, int(clipped.sum()), int(dropped.sum()), peak)
+    check = ChannelCheck(name, offset, tail - head, limits, int(clipped.sum()), int(dropped.sum()), peak, inverted)
     usable = ~_grow(clipped | dropped, MASK_MARGIN)
     return check, usable
 
 
 def check_sensors(recording) -> tuple[list, np.ndarray]:
-    """ChannelCheck of every channel and the usable-sample mask (n_c, n_t)."""
+    """ChannelCheck of every channel and the usable-sample mask (n_c, n_t).  The caller reverses
+    the channels whose check is ``inverted`` (``corrected``)."""
     checks, masks = [], []
     for name, y in zip(recording.channels, recording.data):
         c, m = check_channel(name, np.asarray(y, float))
         checks.append(c)
         masks.append(m)
     return checks, np.array(masks)
+
+
+def corrected(recording, checks):
+    """The recording with every inverted channel's sign reversed (the same object if none is)."""
+    if not any(c.inverted for c in checks):
+        return recording
+    from dataclasses import replace
+    data = np.array(recording.data, float)
+    for i, c in enumerate(checks):
+        if c.inverted:
+            data[i] = -data[i]
+    return replace(recording, data=data)

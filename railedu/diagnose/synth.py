@@ -17,7 +17,8 @@ tracks do, whether or not an effect is concealed:
   (sigma 0.15, "support scatters by ~15 %"), every pad times a factor within +-25 %,
   the pad and ballast dashpots times 0.7 to 1.4;
 * vehicle: car-body mass within a few per cent of the believed one; speed within +-5 %;
-* sensors: anti-alias filter, resampling, white noise, offsets, unknown time zero.
+* sensors: anti-alias filter, resampling, white noise, offsets, unknown time zero; as effects,
+  a clipped channel or a deflection channel with a wrong gain (0.6-0.8 or 1.25-1.6).
 
 Effects (the catalogue of railedu.diagnose.hypotheses) are drawn at random near the
 sensors.  ``generate`` returns the recording, the believed scenario (as a TOML text and
@@ -41,7 +42,7 @@ from railedu.track import Defect
 from railedu.vehicle import vehicle_model
 
 EFFECTS = ("unsupported_sleeper", "unsupported_sleeper_gap", "soft_spot", "pad_stiffness", "speed_change",
-           "wheel_flat", "rail_corrugation", "sensor_clipping", "vehicle_load", "vehicle_layout")
+           "wheel_flat", "rail_corrugation", "sensor_clipping", "vehicle_load", "vehicle_layout", "sensor_gain")
 
 #: Scatter of the "real" track (see the module docstring).
 SUPPORT_SCATTER_SIGMA = 0.15
@@ -100,10 +101,12 @@ def _gap_closes(sc) -> bool:
 
 
 def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
-    """(truth entry, track, vehicle, irregularity pieces, motion override, clip)."""
+    """(truth entry, track, vehicle, irregularity pieces, motion override, sensor fault).
+
+    The sensor fault is ("clip", channel index, share of the peak) or ("gain", channel index, gain)."""
     truth = {"effect": name.replace("_gap", "").replace("vehicle_load", "vehicle_mismatch")
              .replace("vehicle_layout", "vehicle_mismatch")}
-    irr, flat, motion, clipping = None, None, None, None
+    irr, flat, motion, fault = None, None, None, None
     if name in ("unsupported_sleeper", "unsupported_sleeper_gap"):
         k = int(k0 + rng.integers(-2, 3))
         gap = None if name == "unsupported_sleeper" else round(float(rng.uniform(0.15, 0.5)), 3)
@@ -145,8 +148,13 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
         irr = (tuple(np.round(x, 4)), tuple(np.round(amp * np.sin(2 * np.pi * x / lam + ph), 6)))
         truth["parameters"] = {"wavelength_m": round(lam, 4), "amplitude_mm": round(amp, 4)}
     elif name == "sensor_clipping":
-        clipping = (int(rng.integers(0, len(sensors))), float(rng.uniform(0.7, 0.85)))
+        fault = ("clip", int(rng.integers(0, len(sensors))), float(rng.uniform(0.7, 0.85)))
         truth["parameters"] = {"channel": None, "limit": None}
+    elif name == "sensor_gain":
+        defl = [i for i, s in enumerate(sensors) if s.quantity.endswith("deflection_mm")]
+        g = float(rng.uniform(0.6, 0.8) if rng.random() < 0.5 else rng.uniform(1.25, 1.6))
+        fault = ("gain", int(rng.choice(defl)), g)     # a wrong calibration constant
+        truth["parameters"] = {"channel": None, "gain": round(g, 4)}
     elif name == "vehicle_load":
         f = float(rng.uniform(0.4, 0.55))      # believed loaded, ran empty (see docs/diagnosis.md)
         w0 = vehicle_model(vehicle).static_wheel_load_N.mean()
@@ -160,7 +168,7 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
         truth["parameters"] = {"detail": "axle_layout", "axle_spacing_m": a, "bogie_centres_m": c}
     else:
         raise ValueError(f"unknown effect {name}; allowed: {', '.join(EFFECTS)}")
-    return truth, track, vehicle, irr, flat, motion, clipping
+    return truth, track, vehicle, irr, flat, motion, fault
 
 
 def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
@@ -189,15 +197,15 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
                     pad_k_factors=tuple(pads), ballast_k_factors=tuple(support), subgrade_k_factors=tuple(support))
     vehicle = replace(nominal_vehicle, carbody_mass_kg=nominal_vehicle.carbody_mass_kg
                       * (1 + LOAD_SCATTER_SIGMA * float(rng.standard_normal())))
-    truths, irr_profile, flats, acc, clipping = [], None, (), None, None
+    truths, irr_profile, flats, acc, fault = [], None, (), None, None
     for name in effects:
-        t, track, vehicle, irr, flat, motion, clp = _draw_effect(rng, name, k0, sensors, track, vehicle,
+        t, track, vehicle, irr, flat, motion, flt = _draw_effect(rng, name, k0, sensors, track, vehicle,
                                                                  spacing, start_x)
         truths.append(t)
         irr_profile = irr or irr_profile
         flats = flats + ((flat,) if flat else ())
         acc = motion if motion is not None else acc
-        clipping = clp or clipping
+        fault = flt or fault
     if acc is None:
         motion = Motion(speed_kmh=v_true, start_x_m=start_x)
     else:
@@ -239,15 +247,22 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
     fs = float(rng.choice([2000.0, 4000.0, 5000.0]))
     rec = band_limit(rec, 0.4 * fs)
     rec = resample(rec, 1.0 / fs)
+    if fault is not None and fault[0] == "gain":
+        data = np.array(rec.data, float)
+        data[fault[1]] *= fault[2]
+        rec = replace(rec, data=data)
+        for t in truths:
+            if t["effect"] == "sensor_gain":
+                t["parameters"]["channel"] = rec.channels[fault[1]]
     peaks = {c: float(np.max(np.abs(y))) for c, y in zip(rec.channels, rec.data)}
     std = {c: (noise_scale * float(rng.uniform(0.003, 0.008)) if c.startswith(("rail_d", "sleeper_d"))
                else noise_scale * 0.02 * peaks[c]) for c in rec.channels}
     rec = add_noise(rec, std, seed=seed + 1)
     offs = {c: float(rng.uniform(-0.2, 0.2) if "deflection" in c else rng.uniform(-0.3, 0.3)) for c in rec.channels}
     rec = add_offset(rec, offs)
-    if clipping is not None:
-        c = rec.channels[clipping[0]]
-        lim = offs[c] + clipping[1] * peaks[c]
+    if fault is not None and fault[0] == "clip":
+        c = rec.channels[fault[1]]
+        lim = offs[c] + fault[2] * peaks[c]
         rec = clip(rec, {c: abs(lim)})
         for t in truths:
             if t["effect"] == "sensor_clipping":
