@@ -96,3 +96,11 @@ def test_widget_moves_the_model_line(unsupported):
     parts.sleeper.value = case.truth["effects"][0]["parameters"]["sleeper"]
     assert not np.allclose(before, model_line_data(parts))
     assert parts.result_label.value != label
+    # a sensor's gain scales that sensor's model line and no other
+    parts.effect.value = "sensor_gain"
+    parts.factor.value = 2.0
+    c = problem.channels.index(parts.channel.value)
+    lines = model_line_data(parts)
+    np.testing.assert_allclose(lines[c], 2.0 * state.full[c], rtol=1e-12)
+    others = [k for k in range(problem.n_channels) if k != c]
+    np.testing.assert_allclose(lines[others], state.full[others], rtol=1e-12)

@@ -363,10 +363,16 @@ def try_hypothesis(problem, state, effect: str, **params):
 
     effect: "none", "unsupported_sleeper" (sleeper, gap_mm or None), "soft_spot"
     (from_sleeper, to_sleeper, stiffness_factor), "pad_stiffness" (factor),
-    "vehicle_load" (load_factor).
+    "vehicle_load" (load_factor), "sensor_gain" (channel: name or index, gain).
     """
     from railedu.track import Defect
     m = state.model
+    if effect == "sensor_gain":
+        ch = params["channel"]
+        c = problem.channels.index(ch) if isinstance(ch, str) else int(ch)
+        pred = np.array(state.full, float)
+        pred[c] *= float(params["gain"]) / dict(m.gains).get(c, 1.0)
+        return pred, _relative_rms(problem, state.full, pred)
     if effect == "unsupported_sleeper":
         m = H.with_defect(m, Defect("unsupported_sleeper", sleeper=int(params["sleeper"]), gap_mm=params.get("gap_mm")))
     elif effect == "soft_spot":
@@ -380,10 +386,16 @@ def try_hypothesis(problem, state, effect: str, **params):
                                                                              float(params["load_factor"]))))
     elif effect != "none":
         from railedu.errors import InputError
-        raise InputError("effect", effect, "allowed: none, unsupported_sleeper, soft_spot, pad_stiffness, vehicle_load")
+        raise InputError("effect", effect, "allowed: none, unsupported_sleeper, soft_spot, pad_stiffness, "
+                                           "vehicle_load, sensor_gain")
     pred = state.full + predict_qs(problem, m) - state.qs
+    return pred, _relative_rms(problem, state.full, pred)
+
+
+def _relative_rms(problem, before, after) -> float:
+    """RMS over the channels of (residual of ``after``) / (residual of ``before``)."""
     ratios = []
     for c in range(problem.n_channels):
         u = problem.usable[c]
-        ratios.append(np.sum((problem.y[c] - pred[c])[u] ** 2) / np.sum((problem.y[c] - state.full[c])[u] ** 2))
-    return pred, float(np.sqrt(np.mean(ratios)))
+        ratios.append(np.sum((problem.y[c] - after[c])[u] ** 2) / np.sum((problem.y[c] - before[c])[u] ** 2))
+    return float(np.sqrt(np.mean(ratios)))

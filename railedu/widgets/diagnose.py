@@ -21,17 +21,19 @@ class HypothesisParts:
     effect: widgets.Dropdown
     sleeper: widgets.IntSlider              # sleeper number (unsupported sleeper; first of a soft spot)
     span: widgets.IntSlider                 # sleepers in a soft spot
-    factor: widgets.FloatLogSlider          # stiffness / pad / load factor [-]
+    factor: widgets.FloatLogSlider          # stiffness / pad / load factor, or a sensor's gain [-]
+    channel: widgets.Dropdown               # the deflection sensor whose gain is tried
     result_label: widgets.Label
     figure: Figure
     model_lines: tuple                      # one Line2D per channel: the model with the hypothesis
 
 
 def _plot_data(problem, state, parts_values):
-    effect, sleeper, span, factor = parts_values
+    effect, sleeper, span, factor, channel = parts_values
     params = {"unsupported_sleeper": dict(sleeper=sleeper, gap_mm=None),
               "soft_spot": dict(from_sleeper=sleeper, to_sleeper=sleeper + span - 1, stiffness_factor=factor),
-              "pad_stiffness": dict(factor=factor), "vehicle_load": dict(load_factor=factor)}.get(effect, {})
+              "pad_stiffness": dict(factor=factor), "vehicle_load": dict(load_factor=factor),
+              "sensor_gain": dict(channel=channel, gain=factor)}.get(effect, {})
     return try_hypothesis(problem, state, effect, **params)
 
 
@@ -39,8 +41,10 @@ def hypothesis_explorer(problem, state, sleeper: int | None = None):
     """Widget box and its parts for a diagnosis problem and its baseline state."""
     n = problem.scenario.track.n_sleepers
     near = int(round(problem.x_m[0] / problem.scenario.track.sleeper_spacing_m)) + 1
-    effect = widgets.Dropdown(options=["none", "unsupported_sleeper", "soft_spot", "pad_stiffness", "vehicle_load"],
-                              value="none", description="effect")
+    effect = widgets.Dropdown(options=["none", "unsupported_sleeper", "soft_spot", "pad_stiffness", "vehicle_load",
+                                       "sensor_gain"], value="none", description="effect")
+    deflections = [ch for ch, q in zip(problem.channels, problem.quantities) if q.endswith("deflection_mm")]
+    channel = widgets.Dropdown(options=deflections or list(problem.channels), description="sensor")
     sl = widgets.IntSlider(value=sleeper or near, min=1, max=n, description="sleeper")
     span = widgets.IntSlider(value=3, min=2, max=6, description="sleepers")
     factor = widgets.FloatLogSlider(value=0.5, base=10, min=-1, max=0.7, step=0.02, description="factor")
@@ -57,12 +61,12 @@ def hypothesis_explorer(problem, state, sleeper: int | None = None):
         if "deflection" in problem.channels[c]:
             ax.invert_yaxis()
     axs[0].legend(fontsize=7, loc="upper right")
-    parts = HypothesisParts(effect, sl, span, factor, label, fig, tuple(lines))
+    parts = HypothesisParts(effect, sl, span, factor, channel, label, fig, tuple(lines))
     image = widgets.Image(format="png")
     use_canvas = "ipympl" in matplotlib.get_backend().lower()
 
     def update(_=None):
-        pred, rel = _plot_data(problem, state, (effect.value, sl.value, span.value, factor.value))
+        pred, rel = _plot_data(problem, state, (effect.value, sl.value, span.value, factor.value, channel.value))
         for ln, y in zip(lines, pred):
             ln.set_ydata(y)
         label.value = f"RMS residual {100 * rel:.0f} % of the believed model's"
@@ -73,11 +77,11 @@ def hypothesis_explorer(problem, state, sleeper: int | None = None):
             buf = io.BytesIO()
             fig.savefig(buf, format="png", dpi=80)
             image.value = buf.getvalue()
-    for w in (effect, sl, span, factor):
+    for w in (effect, sl, span, factor, channel):
         w.observe(update, names="value")
     update()
     shown = fig.canvas if use_canvas else image
-    return widgets.VBox([widgets.HBox([effect, sl]), widgets.HBox([span, factor]), label, shown]), parts
+    return widgets.VBox([widgets.HBox([effect, sl]), widgets.HBox([span, factor]), channel, label, shown]), parts
 
 
 def model_line_data(parts: HypothesisParts) -> np.ndarray:
