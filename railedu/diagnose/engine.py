@@ -371,7 +371,7 @@ def try_hypothesis(problem, state, effect: str, **params):
         ch = params["channel"]
         c = problem.channels.index(ch) if isinstance(ch, str) else int(ch)
         pred = np.array(state.full, float)
-        pred[c] *= float(params["gain"]) / dict(m.gains).get(c, 1.0)
+        pred[c] *= float(params["gain"]) / gain.gain_of(m, c)
         return pred, _relative_rms(problem, state.full, pred)
     if effect == "unsupported_sleeper":
         m = H.with_defect(m, Defect("unsupported_sleeper", sleeper=int(params["sleeper"]), gap_mm=params.get("gap_mm")))

@@ -41,14 +41,15 @@ def deflection_channels(problem) -> list:
     return [c for c, q in enumerate(problem.quantities) if q.endswith("deflection_mm")]
 
 
-def _gain_of(model, c: int) -> float:
+def gain_of(model, c: int) -> float:
+    """The gain the model gives channel c (1 unless a sensor_gain set it)."""
     return dict(model.gains).get(c, 1.0)
 
 
 def _fit_channel(fitter, c: int):
     """(log gain, -2 log L, interval of the gain, candidate model, prediction) for channel c."""
     st = fitter.state
-    g0 = _gain_of(st.model, c)
+    g0 = gain_of(st.model, c)
 
     def predict(lg):
         pred = np.array(st.full, float)
