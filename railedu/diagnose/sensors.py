@@ -125,13 +125,18 @@ def _grow(mask: np.ndarray, n: int) -> np.ndarray:
     return np.convolve(mask.astype(float), k, mode="same") > 0
 
 
+def rest_levels(y: np.ndarray) -> tuple[float, float]:
+    """(head, tail): the medians of the first and the last QUIET_SHARE of the record, where the
+    train is normally not over the sensor."""
+    q = max(int(QUIET_SHARE * len(y)), 3)
+    return float(np.median(y[:q])), float(np.median(y[-q:]))
+
+
 def reads_upward(name: str, y: np.ndarray) -> bool:
     """Does a deflection channel read upward positive?  (See the module docstring.)"""
     if "deflection" not in name:
         return False
-    n = len(y)
-    q = max(int(QUIET_SHARE * n), 3)
-    z = y - 0.5 * (float(np.median(y[:q])) + float(np.median(y[-q:])))
+    z = y - 0.5 * sum(rest_levels(y))
     noise = float(np.std(np.diff(z))) / np.sqrt(2.0)
     down, up = float(np.percentile(z, 99.9)), -float(np.percentile(z, 0.1))
     return bool(up > 10.0 * noise and up > INVERTED_RATIO * max(down, 0.0))
@@ -145,9 +150,7 @@ def check_channel(name: str, y: np.ndarray) -> tuple[ChannelCheck, np.ndarray]:
         y = -y
     clipped, limits = clip_mask(y)
     dropped = dropout_mask(y, clipped)
-    n = len(y)
-    q = max(int(QUIET_SHARE * n), 3)
-    head, tail = float(np.median(y[:q])), float(np.median(y[-q:]))
+    head, tail = rest_levels(y)
     offset = 0.5 * (head + tail)
     peak = float(np.max(np.abs(y - offset)))
     check = ChannelCheck(name, offset, tail - head, limits, int(clipped.sum()), int(dropped.sum()), peak, inverted)
