@@ -55,6 +55,23 @@ def test_healthy_track_with_scatter_gives_no_finding():
     assert rep.relative_rms_of(before=rep.scatter_only_rms) == 1.0     # the findings' own share: nothing
 
 
+def test_a_deep_soft_spot_under_both_sensors_is_fitted_without_a_made_up_load():
+    """A deep soft spot (factor 0.236 over sleepers 27-31; the track's own scatter there makes it
+    about 0.19 at its middle) under both rail sensors.  Fitted at the believed model's timing and
+    span, the search stopped at 26-31 / 0.271 and then made up the rest with a wagon 1.40 times as
+    heavy (Delta BIC 132); realigning the train and searching the span again around the simulated
+    candidate (railedu.diagnose.refine) gives the spot alone.  Tolerances: the targets (+-1
+    sleeper at each end, 30 %)."""
+    case = generate(43, ("soft_spot",))
+    truth = case.truth["effects"][0]["parameters"]
+    rep = diagnose(case.recording, case.scenario)
+    assert rep.effects == ["soft_spot"]
+    p = rep.findings[0].parameters
+    assert abs(p["from_sleeper"] - truth["from_sleeper"]) <= 1
+    assert abs(p["to_sleeper"] - truth["to_sleeper"]) <= 1
+    assert p["stiffness_factor"] == pytest.approx(truth["stiffness_factor"], rel=0.3)
+
+
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
     case = generate(37, ("sensor_clipping",))
     rep = diagnose(case.recording, case.scenario)

@@ -9,8 +9,8 @@
    refined on the waveforms.
 3. Forward selection (railedu.diagnose.select): every hypothesis of the catalogue is
    fitted on the surrogate; the best one of the kinematics-and-vehicle group is tried
-   first, then the best of all; it is simulated with railedu.solver, refined once, and
-   accepted when its Delta BIC exceeds the calibrated threshold.  The model is refitted
+   first, then the best of all; it is simulated with railedu.solver, refined
+   (railedu.diagnose.refine), and accepted when its Delta BIC exceeds the calibrated threshold.  The model is refitted
    after every accepted change, and the search stops when nothing more pays (at most
    ``MAX_FINDINGS`` effects).
 """
@@ -20,12 +20,12 @@ import time
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from railedu.diagnose import crossval, dynamic, gain, hypotheses as H, joint, layout
 from railedu.diagnose.align import fit_kinematics
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.problem import Model, build_problem, predict_full, predict_qs
+from railedu.diagnose.refine import confirm, realign, refine_kinematics, state_of
 from railedu.diagnose.select import (ACCEPT_DELTA_BIC, ACCEPT_DELTA_BIC_LATER, ACCEPT_DELTA_BIC_ROUND_ONE, build_scorer,
                                      restrict_to_adequate)
 from railedu.vehicle import vehicle_model
@@ -88,32 +88,6 @@ CONFUSABLE = {
 }
 
 
-def _refine_kinematics(fitter, model):
-    """Least-squares (A, B) of the constant-speed baseline on the surrogate."""
-    A, B, C = model.kin
-
-    def res(x):
-        return H.weighted_residuals(fitter, fitter.surrogate(replace(model, kin=(x[0], x[1], C))))
-    sol = least_squares(res, [A, B], x_scale=[0.01, 0.01 * abs(B)], diff_step=[1e-7, 1e-6], max_nfev=30)
-    return replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
-
-
-def realign(problem, scorer, state):
-    """Refit the position and speed of the train (A, B; the acceleration kept) after an accepted
-    change, so that the next round's candidates are not credited for re-alignment alone (a
-    speed change, say, that only moves the passage by a millisecond).  Kept if it lowers -2 log L."""
-    model = _refine_kinematics(Fitter(problem, scorer, state), state.model)
-    if model.kin == state.model.kin:
-        return state
-    new = _state(problem, scorer, model)
-    return new if new.obj < state.obj else state
-
-
-def _state(problem, scorer, model, full=None):
-    full = predict_full(problem, model) if full is None else full
-    return State(model, full, predict_qs(problem, model), scorer.objective(problem, full))
-
-
 def baseline(problem, progress=None):
     """The believed scenario at the measured constant speed: (scorer, state)."""
     sc = problem.scenario
@@ -122,29 +96,11 @@ def baseline(problem, progress=None):
     model = Model(sc, (k.A, k.B, 0.0))
     full = predict_full(problem, model)
     scorer = build_scorer(problem, model, full, predict_qs)
-    fitter = Fitter(problem, scorer, _state(problem, scorer, model, full))
-    model = _refine_kinematics(fitter, model)
+    fitter = Fitter(problem, scorer, state_of(problem, scorer, model, full))
+    model = refine_kinematics(fitter, model)
     full = predict_full(problem, model)
     scorer = build_scorer(problem, model, full, predict_qs)
-    return scorer, _state(problem, scorer, model, full)
-
-
-def confirm(problem, scorer, hyp, cand, fitter):
-    """Simulate a surrogate candidate with the solver and refine it once (defect correction)."""
-    if cand.confirmed:
-        return cand
-    full = fitter.full(cand.model)
-    first = replace(cand, prediction=full, obj=scorer.objective(problem, full), confirmed=True)
-    # the defect correction's reference is the simulated candidate, but the hypothesis is fitted
-    # again on the model it extends (the candidate's model would get the effect twice)
-    f2 = Fitter(problem, scorer, State(fitter.state.model, full, predict_qs(problem, cand.model), first.obj))
-    again = hyp.fit(f2, structure=cand.structure)
-    if again is None:
-        return first
-    full2 = f2.full(again.model)
-    fitter.n_full += f2.n_full
-    second = replace(again, prediction=full2, obj=scorer.objective(problem, full2), confirmed=True)
-    return second if second.obj < first.obj else first
+    return scorer, state_of(problem, scorer, model, full)
 
 
 def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round_, log):

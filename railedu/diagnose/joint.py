@@ -5,7 +5,8 @@ ones are still missing from the model, and its parameters take up part of their 
 (a wheel flat's depth fitted before the unsupported sleeper next to it was modelled, say).
 When the search stops, each earlier effect in turn is taken out of the final model and
 fitted again with the others present, its structure held (the sleeper, the span, the wheel,
-the wavelength): one sweep of coordinate descent on -2 log L, which ends with the last
+the wavelength; a sleeper or a span may still move in the solver refinement of
+railedu.diagnose.refine): one sweep of coordinate descent on -2 log L, which ends with the last
 effect when any earlier one moved.  A refit is kept only when the solver's -2 log L of the
 whole model falls, on the channels that hypothesis is judged on in the search; the finding's
 evidence stays the one it was accepted with, its Delta BIC given all the other findings is

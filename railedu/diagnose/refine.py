@@ -1,0 +1,103 @@
+"""Refining a candidate with the solver: correct the surrogate, realign the train, repeat.
+
+A hypothesis is searched on the surrogate (railedu.diagnose.fit) around the model it extends.
+Its best candidate is then simulated with railedu.solver and refined:
+
+1. **Defect correction**: the simulated candidate becomes the surrogate's reference and the
+   effect is fitted again on the model it extends; for the keys in ``RESEARCH_ON_CONFIRM`` its
+   structure (the sleeper, the span) is searched again too, now around the simulated candidate
+   instead of the believed track.  Kept if the solver's -2 log L falls.
+2. **Realign** (for the keys in ``REALIGN_ON_CONFIRM``): the train's position and speed (A, B
+   of x(t) = A + B t + C t^2 / 2, the acceleration C kept) are refitted with the effect in the
+   model.  The believed model's timing was fitted without the effect, and a changed basin moves
+   and widens the bumps, so an effect fitted at that timing is biased.
+3. Steps 1-2 are repeated while -2 log L falls by more than ``REFINE_MIN_GAIN``, at most
+   ``REFINE_STEPS`` times (depth and timing are coupled for a deep basin).
+
+The structure is searched before the timing moves: realigned first, the timing settles on the
+candidate's structure and the search stays there (a spot 0.4 over sleepers 29-31, first fitted
+over 30-31, then went to 0.318 over 30-31 instead of 0.418; tests/test_diagnose_units.py).
+
+Measured (docs/diagnosis.md): on soft_spot+rail_corrugation-706 (factor 0.442 over sleepers
+33-35, that stretch's own scatter making it about 0.49) the solver's -2 log L at the believed
+model's timing is lowest near 0.65, with the timing refitted near 0.52; on soft_spot-103 (0.24
+over sleepers 28-32) the first search on the surrogate took 29-33, which the solver scores 197
+worse than 28-32.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from scipy.optimize import least_squares
+
+from railedu.diagnose.fit import Fitter, State
+from railedu.diagnose.hypotheses import weighted_residuals
+from railedu.diagnose.problem import predict_full, predict_qs
+
+REALIGN_ON_CONFIRM = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "vehicle_load", "sensor_gain")
+RESEARCH_ON_CONFIRM = ("unsupported_sleeper", "soft_spot")
+REFINE_STEPS = 3
+#: A refinement step that lowers -2 log L by less than this ends the refinement.
+REFINE_MIN_GAIN = 1.0
+
+
+def refine_kinematics(fitter, model):
+    """Least-squares (A, B) of the model on the fitter's surrogate, C kept."""
+    A, B, C = model.kin
+
+    def res(x):
+        return weighted_residuals(fitter, fitter.surrogate(replace(model, kin=(x[0], x[1], C))))
+    sol = least_squares(res, [A, B], x_scale=[0.01, 0.01 * abs(B)], diff_step=[1e-7, 1e-6], max_nfev=30)
+    return replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
+
+
+def state_of(problem, scorer, model, full=None) -> State:
+    """The State of a model: its solver and surrogate predictions and its -2 log L."""
+    full = predict_full(problem, model) if full is None else full
+    return State(model, full, predict_qs(problem, model), scorer.objective(problem, full))
+
+
+def realign(problem, scorer, state):
+    """Refit the position and speed of the train (A, B; the acceleration kept) of a state, with
+    one solver run; the realigned state if it lowers -2 log L, else the same one.
+
+    Used on a candidate before its defect correction (``confirm``) and after every accepted
+    change, so that the next round's candidates are not credited for re-alignment alone (a
+    speed change, say, that only moves the passage by a millisecond)."""
+    model = refine_kinematics(Fitter(problem, scorer, state), state.model)
+    if model.kin == state.model.kin:
+        return state
+    new = state_of(problem, scorer, model)
+    return new if new.obj < state.obj else state
+
+
+def confirm(problem, scorer, hyp, cand, fitter):
+    """A surrogate candidate simulated with the solver and refined (see the module docstring)."""
+    if cand.confirmed:
+        return cand
+    full = fitter.full(cand.model)
+    best = replace(cand, prediction=full, obj=scorer.objective(problem, full), confirmed=True)
+    base = fitter.state.model
+    moves = hyp.key in REALIGN_ON_CONFIRM
+    for _ in range(REFINE_STEPS if moves else 1):
+        before = best.obj
+        # the reference is the simulated candidate, but the hypothesis is fitted again on the model
+        # it extends (the candidate's model would get the effect twice)
+        f2 = Fitter(problem, scorer, State(replace(base, kin=best.model.kin), best.prediction,
+                                           predict_qs(problem, best.model), best.obj))
+        again = hyp.fit(f2, structure=None if hyp.key in RESEARCH_ON_CONFIRM else cand.structure)
+        if again is not None:
+            full2 = f2.full(again.model)
+            fitter.n_full += f2.n_full
+            second = replace(again, prediction=full2, obj=scorer.objective(problem, full2), confirmed=True)
+            if second.obj < best.obj:
+                best = second
+        if moves:
+            st = realign(problem, scorer, State(best.model, best.prediction, predict_qs(problem, best.model),
+                                                best.obj))
+            fitter.n_full += 1
+            if st.model.kin != best.model.kin:
+                best = replace(best, model=st.model, prediction=st.full, obj=st.obj)
+        if before - best.obj <= REFINE_MIN_GAIN:
+            break
+    return best
