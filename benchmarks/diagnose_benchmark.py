@@ -18,12 +18,19 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 import time
 from multiprocessing import Pool
 from pathlib import Path
 
-import numpy as np
+# The cases run in parallel processes, one per core (--jobs); BLAS threads on top of them
+# oversubscribe the cores, and a busy-waiting BLAS then slows a case down by up to 20 times
+# (measured: two cases at once, 480 s each with two BLAS threads apiece, 18 s with one).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
