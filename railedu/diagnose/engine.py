@@ -10,9 +10,9 @@
 3. Forward selection (railedu.diagnose.select): every hypothesis of the catalogue is
    fitted on the surrogate; the best one of the kinematics-and-vehicle group is tried
    first, then the best of all; it is simulated with railedu.solver, refined
-   (railedu.diagnose.refine), and accepted when its Delta BIC exceeds the calibrated threshold.  The model is refitted
-   after every accepted change, and the search stops when nothing more pays (at most
-   ``MAX_FINDINGS`` effects).
+   (railedu.diagnose.refine), and accepted when its Delta BIC exceeds the calibrated
+   threshold.  The model is refitted after every accepted change, and the search stops when
+   nothing more pays (at most ``MAX_FINDINGS`` effects).
 """
 from __future__ import annotations
 

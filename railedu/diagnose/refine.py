@@ -61,7 +61,7 @@ def realign(problem, scorer, state):
     """Refit the position and speed of the train (A, B; the acceleration kept) of a state, with
     one solver run; the realigned state if it lowers -2 log L, else the same one.
 
-    Used on a candidate before its defect correction (``confirm``) and after every accepted
+    Used on a candidate after each defect correction (``confirm``) and after every accepted
     change, so that the next round's candidates are not credited for re-alignment alone (a
     speed change, say, that only moves the passage by a millisecond)."""
     model = refine_kinematics(Fitter(problem, scorer, state), state.model)

@@ -51,8 +51,8 @@ ACCEPT_DELTA_BIC = 45.0
 #: First-round thresholds of hypotheses whose null Delta BIC stayed far below the common one on
 #: the calibration tracks (seeds 900-919: largest -17.3 soft spot, -4.0 before the refinement of
 #: railedu.diagnose.refine; -4.8 unsupported sleeper; speed change, vehicle layout and corrugation
-#: no candidate at all; pad 20.4 and axle load 8.9 keep the common 45).  20 is more than 20 above every one of them (Delta BIC 10 is already "very strong"
-#: evidence).
+#: no candidate at all; pad 20.4 and axle load 8.9 keep the common 45).  20 is more than 20
+#: above every one of them (Delta BIC 10 is already "very strong" evidence).
 ACCEPT_DELTA_BIC_ROUND_ONE = {"soft_spot": 20.0, "unsupported_sleeper": 20.0, "speed_change": 20.0,
                               "vehicle_layout": 20.0, "sensor_gain": 90.0}
 #: A sensor's gain, every round, from 90: with the model's deflection level free, "sensor A reads too
