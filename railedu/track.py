@@ -133,6 +133,10 @@ class Track:
         """Position of sleeper k (1-based) [m]: x = (k - 1) * spacing."""
         return (sleeper - 1) * self.sleeper_spacing_m
 
+    def sleeper_at(self, x_m: float) -> int:
+        """The sleeper (1-based) nearest to position x [m]: k = round(x / spacing) + 1."""
+        return int(round(x_m / self.sleeper_spacing_m)) + 1
+
 
 def with_defects(track: Track, *defects: Defect) -> Track:
     """A copy of ``track`` with ``defects`` added."""

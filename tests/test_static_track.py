@@ -162,3 +162,12 @@ def _flexibility_at(EI, kGA, k, xs, x_load):
     A[n + 1, :n], b[n + 1] = xs, -P * x_load
     sol = np.linalg.solve(A, b)
     return float(np.sum(sol[:n] * green(x_load - xs)) + sol[n] + sol[n + 1] * x_load)
+
+
+def test_sleeper_at_inverts_sleeper_x_m():
+    """Position -> nearest sleeper is the inverse of sleeper -> position, also a third of a bay off."""
+    tr = presets.zakeri2020_track()
+    a = tr.sleeper_spacing_m
+    for k in (1, 2, 30, tr.n_sleepers):
+        assert tr.sleeper_at(tr.sleeper_x_m(k)) == k
+        assert tr.sleeper_at(tr.sleeper_x_m(k) + a / 3) == k

@@ -117,7 +117,6 @@ def pad_compression(problem, prediction) -> dict:
     deflection sensor stand at the same place (the compression of that sleeper's pad), over the
     model's, y_r - y_s = c (m_r - m_s) + o, over the samples where the model's compression
     exceeds 20 % of its peak.  A pad k times as stiff as believed gives c ~ 1 / k."""
-    a = problem.scenario.track.sleeper_spacing_m
     out = {}
     for s, qs in enumerate(problem.quantities):
         if qs != "sleeper_deflection_mm":
@@ -130,7 +129,7 @@ def pad_compression(problem, prediction) -> dict:
                     continue
                 X = np.column_stack([m[sel], np.ones(sel.sum())])
                 (c, _), *_ = np.linalg.lstsq(X, (problem.y[r] - problem.y[s])[sel], rcond=None)
-                out[int(round(problem.x_m[s] / a)) + 1] = round(float(c), 3)
+                out[problem.scenario.track.sleeper_at(problem.x_m[s])] = round(float(c), 3)
                 break
     return out
 

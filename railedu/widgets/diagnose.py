@@ -40,7 +40,7 @@ def _plot_data(problem, state, parts_values):
 def hypothesis_explorer(problem, state, sleeper: int | None = None):
     """Widget box and its parts for a diagnosis problem and its baseline state."""
     n = problem.scenario.track.n_sleepers
-    near = int(round(problem.x_m[0] / problem.scenario.track.sleeper_spacing_m)) + 1
+    near = problem.scenario.track.sleeper_at(problem.x_m[0])
     effect = widgets.Dropdown(options=["none", "unsupported_sleeper", "soft_spot", "pad_stiffness", "vehicle_load",
                                        "sensor_gain"], value="none", description="effect")
     deflections = [ch for ch, q in zip(problem.channels, problem.quantities) if q.endswith("deflection_mm")]
