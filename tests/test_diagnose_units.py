@@ -43,7 +43,8 @@ def test_an_inverted_deflection_sensor_is_found_and_only_a_deflection_one():
     assert c.inverted and "upward positive" in c.note()
     assert c.offset == pytest.approx(0.3, abs=0.01)     # of the reversed channel (noise 0.005, 200 samples)
     assert not sensors.check_channel("rail_deflection_mm@1.00", y)[0].inverted
-    # an accelerometer has no model-free sign; a dead deflection channel (noise only) is not inverted
+    # an accelerometer is not judged by its excursions (its sign is checked at the axle passages,
+    # tests/test_diagnose_accelerometers.py); a dead deflection channel (noise only) is not inverted
     assert not sensors.check_channel("rail_acceleration_ms2@1.00", -y)[0].inverted
     noise = 0.005 * np.random.default_rng(1).standard_normal(4000)
     assert not sensors.check_channel("sleeper_deflection_mm@1.00", noise)[0].inverted

@@ -29,6 +29,7 @@ from railedu.solver import default_duration_s
 from railedu.vehicle import vehicle_model
 
 from railedu.diagnose import quasistatic
+from railedu.diagnose.accelerometers import check_accelerometers
 from railedu.diagnose.align import KinematicFit, detect_passages, fit_kinematics, lowpass, lowpass_channels
 from railedu.diagnose.sensors import check_sensors, corrected
 
@@ -147,6 +148,10 @@ def build_problem(recording, scenario: Scenario, kin: KinematicFit | None = None
         kin = fit_kinematics(passages, sign * offs, accelerate=True)
         if kin is None:
             kin = _kinematics_from_scenario(recording, passages, sc, offs, v_nom)
+    # accelerometers: polarity and gain against a deflection sensor beside them (needs the passage times)
+    checks, recording = check_accelerometers(recording, quantities, xs, checks, usable, kin,
+                                             sc.track.sleeper_spacing_m)
+    offsets = np.array([c.offset for c in checks])
     filtered = np.array([lowpass(_fill(y - o, u), f, fs)
                          for y, o, u, f in zip(recording.data, offsets, usable, cut)])
     noise = np.array([white_noise_std(y) * np.sqrt(2 * f / fs) for y, f in zip(recording.data, cut)])

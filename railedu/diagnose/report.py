@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from railedu.diagnose.accelerometers import GAIN_TOLERANCE
 from railedu.diagnose.localise import (DEFLECTION_LEVEL_RANGE, PAD_COMPRESSION_RANGE, deflection_level,
                                        localise, pad_compression)
 from railedu.diagnose.select import with_discrepancy
@@ -95,7 +96,11 @@ class Report:
                 "findings": [f.to_dict() for f in self.findings], "alignment": self.alignment,
                 "sensor_checks": [{"channel": c.channel, "note": c.note(), "offset": round(c.offset, 6),
                                    "drift": round(c.drift, 6), "clipped_samples": c.clipped_samples,
-                                   "dropout_samples": c.dropout_samples, "inverted": c.inverted}
+                                   "dropout_samples": c.dropout_samples, "inverted": c.inverted,
+                                   "gain_check": None if c.gain is None else {
+                                       "reference": c.gain.reference, "gain": round(c.gain.gain, 4),
+                                       "standard_error": round(c.gain.se, 4),
+                                       "band_hz": round(c.gain.cutoff_hz, 1), "fault": c.gain.fault}}
                                   for c in self.sensor_checks],
                 "localisation": loc, "cannot_tell_apart": list(self.cannot_tell_apart),
                 "search_log": list(self.search_log), "accept_delta_bic": self.threshold,
@@ -249,6 +254,36 @@ def _pad_ambiguities(pads: dict) -> list:
     return out
 
 
+def _accelerometer_gain_findings(problem, final, found_gains) -> list:
+    """``sensor_gain`` findings of the accelerometers whose gain against the deflection sensor beside
+    them is off (railedu.diagnose.accelerometers; those channels were used divided by it).  When the
+    catalogue found that deflection sensor's own gain g_ref off, the accelerometer reads
+    ratio * g_ref times the motion, and it is reported only if that is off too."""
+    out = []
+    for i, c in enumerate(problem.checks):
+        gc = c.gain
+        if gc is None or not gc.fault:
+            continue
+        g_ref = found_gains.get(gc.reference, 1.0)
+        g, se = gc.gain * g_ref, gc.se * g_ref
+        if abs(g - 1.0) <= GAIN_TOLERANCE:
+            continue
+        u = problem.usable[i]
+        after = float(np.sqrt(np.mean((problem.y[i] - final.full[i])[u] ** 2)))
+        before = float(np.sqrt(np.mean((gc.gain * problem.y[i] - final.full[i])[u] ** 2)))
+        params = {"channel": c.channel, "gain": round(float(g), 4)}
+        text = (f"the sensor {c.channel} reads {g:.2f} times the acceleration that the deflection sensor "
+                f"{gc.reference} beside it implies (its gain or calibration is off); this is a sensor fault, "
+                "not track physics")
+        out.append(Finding("sensor_gain", params, {"x_m": Recording_x(c.channel), "t_s": None},
+                           1.0 - after / before if before > 0 else 0.0,
+                           f"below {gc.cutoff_hz:.0f} Hz, under {gc.n_passages} of {gc.n_total} axles, it reads "
+                           f"{gc.gain:.3f} (standard error {gc.se:.3f}) times the second derivative of "
+                           f"{gc.reference}" + (f", whose own gain is {g_ref:.3f}" if g_ref != 1.0 else ""),
+                           text, {"gain": [round(float(g - 2 * se), 4), round(float(g + 2 * se), 4)]}))
+    return out
+
+
 def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s, n_full, threshold,
                 model_form_channels=()) -> Report:
     findings = []
@@ -264,6 +299,9 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                                     1.0 - use / full if full > 0 else 0.0,
                                     f"{c.clipped_samples} samples held exactly at {lim:.4g}, far more than any "
                                     "value just inside it", _explain("sensor_clipping", params)))
+    found_gains = {c.parameters["channel"]: c.parameters["gain"] for _, c, _, _ in accepted
+                   if c.effect == "sensor_gain"}
+    findings += _accelerometer_gain_findings(problem, final, found_gains)
     prev = base.full
     for hyp, cand, dbic, before in accepted:
         red = _rel(problem, with_discrepancy(scorer, problem, before.full),

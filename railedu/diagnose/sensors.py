@@ -19,7 +19,8 @@ channel is screened before any model is fitted:
   per cent of the deflection under a wheel.  A deflection channel whose largest upward
   excursion from its offset is more than ``INVERTED_RATIO`` times its largest downward one
   (and above ten times the noise) is mounted or wired the other way round: it is reported
-  and used with its sign reversed.  Acceleration channels have no such model-free sign.
+  and used with its sign reversed.  An accelerometer's sign and gain are checked once the
+  passage times are known (railedu.diagnose.accelerometers).
 
 The masks say which samples the fit may use: clipped and dropped samples, with a margin
 of ``MASK_MARGIN`` samples, are excluded.
@@ -47,7 +48,8 @@ class ChannelCheck:
     clip_limits: the values where the channel saturates (empty if none);
     clipped_samples, dropout_samples: counts; peak: largest |value - offset|; inverted: the
     channel read upward positive and is used with its sign reversed (offset, drift and
-    limits are those of the reversed channel).
+    limits are those of the reversed channel); gain: an accelerometer's gain against the
+    deflection sensor beside it (railedu.diagnose.accelerometers.GainCheck), or None.
     """
     channel: str
     offset: float
@@ -57,6 +59,7 @@ class ChannelCheck:
     dropout_samples: int
     peak: float
     inverted: bool = False
+    gain: object = None
 
     @property
     def clipped(self) -> bool:
@@ -65,8 +68,12 @@ class ChannelCheck:
     def note(self) -> str:
         parts = []
         if self.inverted:
-            parts.append("reads upward positive (its deflection under the axles is negative): used with its "
-                         "sign reversed; check how the sensor is mounted and wired")
+            why = ("its deflection under the axles is negative" if "deflection" in self.channel else
+                   "its acceleration is positive as each axle passes, where the deflection bump makes it negative")
+            parts.append(f"reads upward positive ({why}): used with its sign reversed; check how the sensor "
+                         "is mounted and wired")
+        if self.gain is not None:
+            parts.append(self.gain.note())
         if self.clipped:
             lim = ", ".join(f"{v:.4g}" for v in self.clip_limits)
             parts.append(f"clipped at {lim} ({self.clipped_samples} samples)")
