@@ -42,13 +42,20 @@ import numpy as np
 
 from railedu.diagnose.align import lowpass
 
+#: The checks' band: below this share of the sleeper-passing frequency v / a_s.
 QS_BAND_SHARE = 0.5
+#: A deflection sensor this close [m] stands "beside" the accelerometer.
 COLOCATED_M = 0.05
+#: Polarity: an axle's low-band reading counts as positive beyond SIGN_Z low-band noise levels,
+#: and the sensor reads upward positive when at least MIN_SIGN_SHARE of the axles do.
 SIGN_Z = 2.0
 MIN_SIGN_SHARE = 0.75
+#: Gain: a passage whose mean squared misfit exceeds OUTLIER_RATIO times the median passage's is left out.
 OUTLIER_RATIO = 4.0
+#: Gain fault: |g - 1| beyond GAIN_TOLERANCE (as the catalogue's sensor_gain) and GAIN_Z standard errors.
 GAIN_TOLERANCE = 0.10
 GAIN_Z = 4.0
+#: Low-band noise from the first and last QUIET_SHARE of the record, the outer EDGE_SHARE left out.
 QUIET_SHARE = 0.10
 EDGE_SHARE = 0.02
 
