@@ -61,9 +61,24 @@ def cases(quick=False):
     return out
 
 
+#: vehicle_mismatch is two findings: an axle load and an axle layout are counted apart, so that a
+#: layout case with a made-up load (or a load case "found" as a layout) is not counted as right.
+LOAD, LAYOUT = "vehicle_mismatch (axle load)", "vehicle_mismatch (axle layout)"
+
+
 def effect_name(e):
-    return {"unsupported_sleeper_gap": "unsupported_sleeper", "vehicle_load": "vehicle_mismatch",
-            "vehicle_layout": "vehicle_mismatch"}.get(e, e)
+    """What a generator effect (or a catalogue hypothesis key) is counted as."""
+    return {"unsupported_sleeper_gap": "unsupported_sleeper", "vehicle_load": LOAD,
+            "vehicle_layout": LAYOUT}.get(e, e)
+
+
+def finding_kind(effect, parameters):
+    """What a finding (or an answer-key entry) is counted as."""
+    if effect != "vehicle_mismatch":
+        return effect
+    if "load_factor" in parameters or parameters.get("detail") == "axle_load":
+        return LOAD
+    return LAYOUT
 
 
 def _rel(a, b):
@@ -75,9 +90,9 @@ def parameter_errors(truth, found):
     errs, loc = {}, {}
     by = {}
     for f in found:
-        by.setdefault(f["effect"], f)
+        by.setdefault(finding_kind(f["effect"], f["parameters"]), f)
     for t in truth["effects"]:
-        f = by.get(t["effect"])
+        f = by.get(finding_kind(t["effect"], t["parameters"]))
         if f is None:
             continue
         tp, fp = t["parameters"], f["parameters"]
@@ -132,7 +147,8 @@ def run_later_statistic(seed):
     """One single-effect track (effects in turn): Delta BIC of every candidate judged after the
     first round that is not the concealed effect (the null of the later rounds)."""
     from railedu.diagnose.engine import CATALOGUE
-    reported_as = {h.key: h.effect for h in CATALOGUE}
+    reported_as = {h.key: effect_name(h.key) if h.key in ("vehicle_load", "vehicle_layout") else h.effect
+                   for h in CATALOGUE}
     effect = EFFECTS[seed % len(EFFECTS)]
     r = run_case((seed, (effect,), None, 3))
     false = [(e["hypothesis"], e["delta_bic"], e["accepted"]) for e in r["log"]
@@ -172,7 +188,7 @@ def run_case(args):
     wall = time.perf_counter() - t
     js = rep.to_json()
     truth_names = sorted({effect_name(e) for e in effects})
-    found = sorted({f["effect"] for f in js["findings"]})
+    found = sorted({finding_kind(f["effect"], f["parameters"]) for f in js["findings"]})
     errs, loc = parameter_errors(case.truth, js["findings"])
     return {"name": case.name, "seed": seed, "effects": list(effects), "truth": truth_names, "found": found,
             "truth_parameters": case.truth["effects"], "found_parameters": [f["parameters"] for f in js["findings"]],

@@ -72,6 +72,21 @@ def test_a_deep_soft_spot_under_both_sensors_is_fitted_without_a_made_up_load():
     assert p["stiffness_factor"] == pytest.approx(truth["stiffness_factor"], rel=0.3)
 
 
+def test_an_axle_layout_is_not_topped_up_by_a_made_up_load():
+    """Seed 1109 (a calibration track, no benchmark case): axles 2.175 m apart in a bogie, bogie
+    centres 13.40 m (believed 2.5 m / 17 m), the load as believed.  After the layout a lighter wagon
+    paid (Delta BIC 64.9, threshold 45) but predicted the held-out deflection channel worse; a load change
+    must predict it (engine.CV_SPLITS_OF).  Tolerance: the target (30 %)."""
+    case = generate(1109, ("vehicle_layout",))
+    truth = case.truth["effects"][0]["parameters"]
+    rep = diagnose(case.recording, case.scenario)
+    assert rep.effects == ["vehicle_mismatch"]
+    p = rep.findings[0].parameters
+    assert "load_factor" not in p
+    assert p["axle_spacing_m"] == pytest.approx(truth["axle_spacing_m"], rel=0.3)
+    assert p["bogie_centres_m"] == pytest.approx(truth["bogie_centres_m"], rel=0.3)
+
+
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
     case = generate(37, ("sensor_clipping",))
     rep = diagnose(case.recording, case.scenario)

@@ -36,6 +36,12 @@ AMBIGUITY_MARGIN = 10.0
 #: the other splits are computed and logged.
 CROSS_VALIDATE = True
 CV_SPLITS = ("passages",)
+#: A change of every axle's load scales every deflection channel alike, so fitted on all but one
+#: deflection channel it must predict that one too ("channels": leave one deflection channel out).
+#: A load that only one channel wants is taking up a local misfit: after an axle layout and a hanging
+#: sleeper (benchmark 707) a load of 0.51 paid 70.6 and predicted held-out passages (+240), but made
+#: the held-out channel worse by 379.
+CV_SPLITS_OF = {"vehicle_load": ("passages", "channels")}
 CV_MIN_GAIN = 0.0
 CV_FROM_ROUND = 2
 #: Confusable on the surrogate; when one pays, both are simulated and the solver decides.
@@ -110,7 +116,7 @@ def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round
     c = confirm(problem, scorer, hyp, cand, fitter)
     dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
     gains = crossval.cv_gains(scorer, problem, state.full, c.prediction, c.model)
-    cv_ok = all(gains[k] is None or gains[k] > CV_MIN_GAIN for k in CV_SPLITS)
+    cv_ok = all(gains[k] is None or gains[k] > CV_MIN_GAIN for k in CV_SPLITS_OF.get(hyp.key, CV_SPLITS))
     # the first effect is judged by its Delta BIC (calibrated on healthy tracks); every further one must
     # also predict held-out passages, so that it cannot merely absorb what an accepted effect left over
     need_cv = CROSS_VALIDATE and round_ >= CV_FROM_ROUND - 1
