@@ -36,6 +36,11 @@ FLAT_X_SEARCH_M = 0.12
 FLAT_X_STEP_M = 0.01
 #: The depth is bracketed on this grid (the catalogue's range, 0.1-4 mm), then refined [mm].
 FLAT_DEPTH_GRID_MM = (0.1, 0.3, 0.8, 1.6, 4.0)
+#: The joint refit (railedu.diagnose.joint) polishes a flat fitted before: its depth within a factor
+#: exp(+-0.3) of the earlier one, and at most FLAT_REFIT_MAXFEV solver runs for depth and point together
+#: (a flat's fit takes some 80 runs of about 0.3 s; on benchmark 700 the refit was a third of the time).
+FLAT_REFIT_LOG_REACH = 0.3
+FLAT_REFIT_MAXFEV = 16
 LINE_RATIO = 100.0
 LINE_MIN_HZ = 50.0
 HARMONIC_BAND = 0.08
@@ -86,7 +91,8 @@ def fit_wheel_flat(fitter, structure=None):
     sig = flat_signature(fitter) if structure is None else structure
     if sig is None:
         return None
-    wheel, x_imp, ratio = sig
+    wheel, x_imp, ratio = sig[:3]
+    refit = structure is not None and len(structure) > 3     # a refit starts from the depth fitted before
     st = fitter.state
     R = vehicle_model(st.model.scenario.vehicle).wheel_radius_m
 
@@ -110,11 +116,15 @@ def fit_wheel_flat(fitter, structure=None):
     xs = x_imp + np.arange(-reach, reach + 1e-9, FLAT_X_STEP_M)
     x_imp = float(xs[int(np.argmin([f(ld, x) for x in xs]))])
     x_imp, _ = minimise_1d(lambda x: f(ld, x), x_imp - FLAT_X_STEP_M, x_imp + FLAT_X_STEP_M, 0.001)
-    grid = np.log(FLAT_DEPTH_GRID_MM)
-    vals = [f(g, x_imp) for g in grid]
-    i = int(np.argmin(vals))
-    lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
-    ld, fx = minimise_1d(lambda g: f(g, x_imp), lo, hi, 0.04) if hi > lo else (grid[i], vals[i])
+    if refit:
+        ld0 = np.log(structure[3])
+        ld, fx = minimise_1d(lambda g: f(g, x_imp), ld0 - FLAT_REFIT_LOG_REACH, ld0 + FLAT_REFIT_LOG_REACH, 0.04)
+    else:
+        grid = np.log(FLAT_DEPTH_GRID_MM)
+        vals = [f(g, x_imp) for g in grid]
+        i = int(np.argmin(vals))
+        lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+        ld, fx = minimise_1d(lambda g: f(g, x_imp), lo, hi, 0.04) if hi > lo else (grid[i], vals[i])
     # then both together: the point of the flat that strikes hardest moves with the depth and the
     # speed (the wheel follows a shallow flat and lands past the end of a deep one)
     d_lo, d_hi = np.log(FLAT_DEPTH_GRID_MM[0]), np.log(FLAT_DEPTH_GRID_MM[-1])
@@ -123,7 +133,7 @@ def fit_wheel_flat(fitter, structure=None):
         return f(float(np.clip(ld + 0.1 * u[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * u[1])
     sol = minimize(g, [0.0, 0.0], method="Nelder-Mead",
                    options={"initial_simplex": [[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]], "xatol": 0.05,
-                            "fatol": 0.5, "maxfev": 40})
+                            "fatol": 0.5, "maxfev": FLAT_REFIT_MAXFEV if refit else 40})
     if sol.fun < fx:
         ld, x_imp, fx = float(np.clip(ld + 0.1 * sol.x[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * sol.x[1], sol.fun
     model = make(np.exp(ld), x_imp)
@@ -136,7 +146,7 @@ def fit_wheel_flat(fitter, structure=None):
                      intervals={"depth_mm": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
                      notes=(f"strikes the rail near x = {x_imp:.2f} m; burst energy "
                             f"{ratio:.0f} times that of the other wheels",),
-                     structure=(wheel, x_imp, ratio), confirmed=True)
+                     structure=(wheel, x_imp, ratio, float(np.exp(ld))), confirmed=True)
 
 
 def corrugation_signature(fitter):
