@@ -115,8 +115,8 @@ def reads_upward(a_low: np.ndarray, t_s: np.ndarray, kin, x_m: float, noise_low:
 
 
 def gain_against(a_low, w_low_m, t_s, kin, x_m, speed, fc, fs, usable) -> tuple:
-    """(gain, standard error, passages used) of a = g w'' (module docstring); None when no passage
-    holds signal."""
+    """(gain, standard error, passages used, passages with signal) of a = g w'' (module docstring);
+    None when no passage holds signal."""
     dt = 1.0 / fs
     d2 = np.gradient(np.gradient(w_low_m, dt), dt)
     rows = []
@@ -140,6 +140,13 @@ def gain_against(a_low, w_low_m, t_s, kin, x_m, speed, fc, fs, usable) -> tuple:
     return g, se, len(keep), len(rows)
 
 
+def _scaled(check, factor: float, **changes):
+    """The ChannelCheck of the channel multiplied by ``factor`` (-1: reversed; 1 / g: a gain taken out)."""
+    return replace(check, offset=check.offset * factor, drift=check.drift * factor,
+                   peak=check.peak * abs(factor), clip_limits=tuple(v * factor for v in check.clip_limits),
+                   **changes)
+
+
 def check_accelerometers(recording, quantities, x_m, checks, usable, kin, sleeper_spacing_m):
     """Checks with every accelerometer's polarity and gain (module docstring), and the recording
     with the inverted ones reversed and the faulty ones divided by their gain."""
@@ -157,11 +164,7 @@ def check_accelerometers(recording, quantities, x_m, checks, usable, kin, sleepe
         a_low = lowpass(np.where(usable[i], data[i] - c.offset, 0.0), fc, fs)
         noise_low = quiet_std(a_low)
         if reads_upward(a_low, t, kin, x_m[i], noise_low):
-            data[i] = -data[i]
-            a_low = -a_low
-            c = replace(c, inverted=True, offset=-c.offset, drift=-c.drift,
-                        clip_limits=tuple(-v for v in c.clip_limits))
-            changed = True
+            data[i], a_low, c, changed = -data[i], -a_low, _scaled(c, -1.0, inverted=True), True
         component = q.split("_")[0]
         ref = [j for j, q2 in enumerate(quantities)
                if q2 == f"{component}_deflection_mm" and abs(x_m[j] - x_m[i]) <= COLOCATED_M]
@@ -172,16 +175,10 @@ def check_accelerometers(recording, quantities, x_m, checks, usable, kin, sleepe
             if est is not None:
                 g, se, n_used, n_total = est
                 if g < 0 and abs(g) > GAIN_Z * se and not c.inverted:     # mounted the other way round
-                    data[i], g = -data[i], -g
-                    c = replace(c, inverted=True, offset=-c.offset, drift=-c.drift,
-                                clip_limits=tuple(-v for v in c.clip_limits))
-                    changed = True
+                    data[i], g, c, changed = -data[i], -g, _scaled(c, -1.0, inverted=True), True
                 fault = g > GAIN_Z * se and abs(g - 1.0) > max(GAIN_TOLERANCE, GAIN_Z * se)
                 c = replace(c, gain=GainCheck(recording.channels[j], g, se, fc, n_used, n_total, fault))
                 if fault:
-                    data[i] = data[i] / g
-                    c = replace(c, offset=c.offset / g, drift=c.drift / g, peak=c.peak / g,
-                                clip_limits=tuple(v / g for v in c.clip_limits))
-                    changed = True
+                    data[i], c, changed = data[i] / g, _scaled(c, 1.0 / g), True
         checks[i] = c
     return checks, (replace(recording, data=data) if changed else recording)
