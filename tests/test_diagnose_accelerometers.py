@@ -97,3 +97,21 @@ def test_a_miscalibrated_accelerometer_is_a_sensor_fault_beside_a_track_effect()
     truth = case.truth["effects"][0]["parameters"]
     assert corr.parameters["amplitude_mm"] == pytest.approx(truth["amplitude_mm"], rel=0.10)
     assert rep.to_json()["sensor_checks"][i]["gain_check"]["fault"] is True
+
+
+
+def test_without_timed_passages_the_sign_is_left_as_recorded(recorded):
+    """The polarity is read at the measured passage times; with none timed model-free (the passage
+    times are then the believed speed's guess) a reversed accelerometer is left as recorded.  The
+    deflection sensor is moved 1 m away here, so that only the sign test can turn the channel round."""
+    from railedu.diagnose.accelerometers import check_accelerometers
+    rec, believed, problem = recorded
+    flipped = _with(rec, 2, -1.0)
+    x_apart = np.array(problem.x_m, float)
+    x_apart[0] += 1.0
+    usable = np.ones((len(rec.channels), len(rec.time_s)), bool)
+    checks = [replace(c, gain=None) for c in problem.checks]       # as the sensor checks leave them
+    for kin, reversed_ in ((problem.kin, True), (replace(problem.kin, n_passages=0), False)):
+        out, _ = check_accelerometers(flipped, problem.quantities, x_apart, checks, usable, kin,
+                                      believed.track.sleeper_spacing_m)
+        assert out[2].inverted is reversed_ and out[2].gain is None

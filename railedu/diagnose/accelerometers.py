@@ -15,7 +15,8 @@ and need no track model (railedu.diagnose.align gives each axle's passage time).
   number).  An accelerometer whose low-band reading at the passage times is positive beyond
   ``SIGN_Z`` times its low-band noise under at least ``MIN_SIGN_SHARE`` of the axles reads upward
   positive: it is reported and used with its sign reversed.  Below that share (an impact can
-  swamp the low band under some axles) the sign is left as recorded.  The low-band noise is the
+  swamp the low band under some axles), or when no axle was timed model-free (the passage times
+  are then the believed speed's guess), the sign is left as recorded.  The low-band noise is the
   spread in the record's first and last ``QUIET_SHARE``, where the train is not over the sensor.
   A gain (below) significantly negative also means a reversed sensor.
 * Gain.  Where a deflection sensor on the same component (rail or sleeper) stands within
@@ -163,7 +164,8 @@ def check_accelerometers(recording, quantities, x_m, checks, usable, kin, sleepe
         c = checks[i]
         a_low = lowpass(np.where(usable[i], data[i] - c.offset, 0.0), fc, fs)
         noise_low = quiet_std(a_low)
-        if reads_upward(a_low, t, kin, x_m[i], noise_low):
+        # the sign is read at the measured passage times only (not at the believed speed's guess)
+        if kin.n_passages and reads_upward(a_low, t, kin, x_m[i], noise_low):
             data[i], a_low, c, changed = -data[i], -a_low, _scaled(c, -1.0, inverted=True), True
         component = q.split("_")[0]
         ref = [j for j, q2 in enumerate(quantities)
