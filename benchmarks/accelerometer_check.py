@@ -41,7 +41,7 @@ def check(seed: int) -> dict | None:
 
 def main(argv=None) -> int:
     args = [int(a) for a in (argv if argv is not None else sys.argv[1:])]
-    first, last = (args + [500, 560])[:2] if args else (500, 560)
+    first, last = args if len(args) == 2 else (500, 560)
     rows = [r for r in map(check, range(first, last)) if r is not None]
     for r in rows:
         cells = []

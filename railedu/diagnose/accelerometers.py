@@ -17,7 +17,7 @@ and need no track model (railedu.diagnose.align gives each axle's passage time).
   positive: it is reported and used with its sign reversed.  Below that share (an impact can
   swamp the low band under some axles), or when no axle was timed model-free (the passage times
   are then the believed speed's guess), the sign is left as recorded.  The low-band noise is the
-  spread in the record's first and last ``QUIET_SHARE``, where the train is not over the sensor.
+  spread in the record's first and last ``NOISE_SHARE``, where the train is not over the sensor.
   A gain (below) significantly negative also means a reversed sensor.
 * Gain.  Where a deflection sensor on the same component (rail or sleeper) stands within
   ``COLOCATED_M``, the accelerometer's reading over the second derivative of that deflection,
@@ -56,8 +56,8 @@ OUTLIER_RATIO = 4.0
 #: Gain fault: |g - 1| beyond GAIN_TOLERANCE (as the catalogue's sensor_gain) and GAIN_Z standard errors.
 GAIN_TOLERANCE = 0.10
 GAIN_Z = 4.0
-#: Low-band noise from the first and last QUIET_SHARE of the record, the outer EDGE_SHARE left out.
-QUIET_SHARE = 0.10
+#: Low-band noise from the first and last NOISE_SHARE of the record, the outer EDGE_SHARE left out.
+NOISE_SHARE = 0.10
 EDGE_SHARE = 0.02
 
 
@@ -85,10 +85,10 @@ class GainCheck:
 
 
 def quiet_std(y_low: np.ndarray) -> float:
-    """Low-band noise: the spread of the low-passed record in its first and last QUIET_SHARE, where the
+    """Low-band noise: the spread of the low-passed record in its first and last NOISE_SHARE, where the
     train is not over the sensor (the outer EDGE_SHARE left out: the filter's start-up)."""
     n = len(y_low)
-    a, b = int(EDGE_SHARE * n), max(int(QUIET_SHARE * n), int(EDGE_SHARE * n) + 3)
+    a, b = int(EDGE_SHARE * n), max(int(NOISE_SHARE * n), int(EDGE_SHARE * n) + 3)
     quiet = np.concatenate([y_low[a:b], y_low[n - b:n - a]])
     return float(np.std(quiet))
 
