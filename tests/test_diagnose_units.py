@@ -359,6 +359,44 @@ def test_a_wheel_flat_is_fitted_where_it_strikes_and_as_deep_as_it_is():
     assert abs(fitted.phase_m - phase) < 0.005
 
 
+def test_the_short_runs_that_search_a_flat_stand_in_for_the_full_solver():
+    """dynamic.stretch_search: the solver run only while the flat wheel is near the sensors.  Its
+    change from the current model is the full solver's but for the flat's strikes elsewhere, felt
+    through the vehicle's bounce (measured 6-22 % of the change per channel, the far sensor most).
+    What the search needs is the best depth: on a 5 % grid it is the full solver's (1.05 mm, -2 log L
+    3122 against 3176 at 1 mm) with the stand-in alone and corrected by one full run at 1 mm."""
+    import math
+    from dataclasses import replace
+    from railedu.contact import Irregularity, WheelFlat
+    from railedu.diagnose import dynamic, engine
+    from railedu.diagnose.fit import Fitter
+    from railedu.diagnose.problem import build_problem
+    R = 0.46
+    phase = (17.30 - (2.0 - 17.0)) % (2 * math.pi * R)
+    flat = Irregularity(kind="none", wheel_flats=(WheelFlat(3, 1.0, 1e3 * math.sqrt(8 * R * 1e-3),
+                                                            phase_m=phase),))
+    rec, believed = _recording_of(presets.zakeri2020_track(), irregularity=flat, acceleration=True)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    fitter = Fitter(problem, scorer, state)
+    quick = dynamic.stretch_search(fitter, 3)
+
+    def with_flat(depth):
+        length = 1e3 * math.sqrt(8 * R * depth * 1e-3)
+        return replace(state.model, flats=((3, depth, length, 17.30),))
+    for depth in (0.5, 2.0):
+        full = fitter.full(with_flat(depth))
+        rel = np.sqrt(((quick(with_flat(depth)) - full) ** 2).mean(axis=1) / ((full - state.full) ** 2).mean(axis=1))
+        assert np.all(rel < 0.3)
+    correction = fitter.full(with_flat(1.0)) - quick(with_flat(1.0))
+    grid = (0.9, 0.95, 1.0, 1.05, 1.1, 1.15)
+    full = [fitter.objective(fitter.full(with_flat(d))) for d in grid]
+    alone = [fitter.objective(quick(with_flat(d))) for d in grid]
+    corrected = [fitter.objective(quick(with_flat(d), correction)) for d in grid]
+    assert np.argmin(alone) == np.argmin(full) == np.argmin(corrected)
+    assert fitter.objective(state.full) - min(full) > 500      # the flat is seen at all
+
+
 def test_the_joint_refit_takes_out_exactly_the_one_effect():
     """Each accepted effect is removed from the final model before it is fitted again: the change
     is read off the models before and after it was added, and everything else stays."""

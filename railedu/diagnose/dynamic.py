@@ -25,7 +25,7 @@ from scipy.optimize import least_squares, minimize
 from railedu.vehicle import vehicle_model
 from railedu.diagnose.align import lowpass
 from railedu.diagnose.fit import Candidate, interval_1d, minimise_1d
-from railedu.diagnose.problem import wheel_positions
+from railedu.diagnose.problem import predict_stretch, wheel_positions
 
 FLAT_HIGHPASS_HZ = 40.0
 WINDOW_M = 1.2
@@ -41,6 +41,12 @@ FLAT_DEPTH_GRID_MM = (0.1, 0.3, 0.8, 1.6, 4.0)
 #: (a flat's fit takes some 80 runs of about 0.3 s; on benchmark 700 the refit was a third of the time).
 FLAT_REFIT_LOG_REACH = 0.3
 FLAT_REFIT_MAXFEV = 16
+#: The flat is searched with short solver runs (``stretch_search``): the flat wheel within
+#: FLAT_STRETCH_M of the sensors, after FLAT_SETTLE_M of run-in; then corrected by one full run and
+#: its depth polished within exp(+-FLAT_POLISH_LOG_REACH) [m, m, -].
+FLAT_STRETCH_M = 3.0
+FLAT_SETTLE_M = 1.0
+FLAT_POLISH_LOG_REACH = 0.1
 LINE_RATIO = 100.0
 LINE_MIN_HZ = 50.0
 HARMONIC_BAND = 0.08
@@ -87,6 +93,37 @@ def flat_signature(fitter):
     return best
 
 
+def stretch_search(fitter, wheel: int):
+    """A fast stand-in for fitter.full while one wheel's flat is searched: a model's prediction
+    is the current one plus the change a flat makes in a short run, the solver run only while
+    that wheel is within FLAT_STRETCH_M of the sensors (and FLAT_SETTLE_M before, dropped),
+
+        y(flat) ~ y_full(current) + [y_run(flat) - y_run(current)]   over the run's samples.
+
+    Both runs start from the same quasi-static state, so their start cancels.  What the short
+    run leaves out is the flat's strikes further away, through the vehicle's bounce (on benchmark
+    106: about 10 % of the flat's change, a shift of -2 log L that moves little with the depth or
+    the point); the fit corrects for it with one full run (``fit_wheel_flat``)."""
+    p, st = fitter.problem, fitter.state
+    o = vehicle_model(st.model.scenario.vehicle).axle_offsets_m[wheel - 1]
+    s = p.sign
+    lo, hi = p.x_m.min(), p.x_m.max()
+    if s > 0:
+        span = (lo - FLAT_STRETCH_M - FLAT_SETTLE_M + o, hi + FLAT_STRETCH_M + o)
+    else:
+        span = (hi + FLAT_STRETCH_M + FLAT_SETTLE_M - o, lo - FLAT_STRETCH_M - o)
+    settle = FLAT_SETTLE_M / max(abs(float(st.model.kin[1])), 1.0)
+    mask, base = predict_stretch(p, st.model, span, settle)
+
+    def predict(model, correction=0.0):
+        fitter.n_stretch = getattr(fitter, "n_stretch", 0) + 1
+        _, y = predict_stretch(p, model, span, settle)
+        out = st.full + correction
+        out[:, mask] += y - base
+        return out
+    return predict
+
+
 def fit_wheel_flat(fitter, structure=None):
     sig = flat_signature(fitter) if structure is None else structure
     if sig is None:
@@ -102,12 +139,14 @@ def fit_wheel_flat(fitter, structure=None):
         length = 1e3 * np.sqrt(8 * R * depth * 1e-3)
         centre = x - fitter.problem.sign * 0.5e-3 * length
         return replace(st.model, flats=st.model.flats + ((wheel, float(depth), float(length), float(centre)),))
+    quick = stretch_search(fitter, wheel)
+    correction = [0.0]
     cache = {}
 
     def f(ld, x=x_imp):
-        key = (round(ld, 4), round(x, 4))
+        key = (round(ld, 4), round(x, 4), id(correction[0]))
         if key not in cache:
-            cache[key] = fitter.objective(fitter.full(make(np.exp(ld), x)))
+            cache[key] = fitter.objective(quick(make(np.exp(ld), x), correction[0]))
         return cache[key]
     # where the flat strikes first: the impact's response is a few milliseconds long, so a
     # centimetre off in x fits a deeper flat worse than a shallow one and biases the depth low
@@ -135,12 +174,20 @@ def fit_wheel_flat(fitter, structure=None):
                    options={"initial_simplex": [[0.0, 0.0], [1.0, 0.0], [0.0, 0.5]], "xatol": 0.05,
                             "fatol": 0.5, "maxfev": FLAT_REFIT_MAXFEV if refit else 40})
     if sol.fun < fx:
-        ld, x_imp, fx = float(np.clip(ld + 0.1 * sol.x[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * sol.x[1], sol.fun
-    model = make(np.exp(ld), x_imp)
-    pred = fitter.full(model)
+        ld, x_imp = float(np.clip(ld + 0.1 * sol.x[0], d_lo, d_hi)), x_imp + FLAT_X_STEP_M * sol.x[1]
+    # one full run corrects the short runs for what they leave out, then the depth is polished
+    # with the corrected stand-in and judged with the full solver
+    pred = fitter.full(make(np.exp(ld), x_imp))
+    correction[0] = pred - quick(make(np.exp(ld), x_imp))
     fx = fitter.objective(pred)
-    # the depth's interval with the impact point held, its ends to 2 %
-    a, b = interval_1d(lambda g: f(g, x_imp), ld, fx, d_lo, d_hi, xtol=0.02)
+    ld1, fx1 = minimise_1d(lambda g: f(g, x_imp), ld - FLAT_POLISH_LOG_REACH, ld + FLAT_POLISH_LOG_REACH, 0.02)
+    if fx1 < fx and abs(ld1 - ld) > 1e-3:
+        pred1 = fitter.full(make(np.exp(ld1), x_imp))
+        if fitter.objective(pred1) < fx:
+            ld, pred, fx = ld1, pred1, fitter.objective(pred1)
+    model = make(np.exp(ld), x_imp)
+    # the depth's interval with the impact point held, its ends to 2 % (corrected stand-in)
+    a, b = interval_1d(lambda g: f(g, x_imp) - f(ld, x_imp) + fx, ld, fx, d_lo, d_hi, xtol=0.02)
     params = {"wheel": int(wheel), "depth_mm": round(float(np.exp(ld)), 3)}
     return Candidate("wheel_flat", "wheel_flat", params, model, fx, pred, 3,
                      intervals={"depth_mm": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},

@@ -225,13 +225,21 @@ def _with_gains(model: Model, y: np.ndarray) -> np.ndarray:
     return y
 
 
-def model_window(problem: Problem, model: Model):
-    """(t0 [s], start_x_m, duration [s], v0, v1 [m/s]) of the simulated window."""
+def model_window(problem: Problem, model: Model, stretch_m=None):
+    """(t0 [s], start_x_m, duration [s], v0, v1 [m/s]) of the simulated window.
+
+    By default the first axle runs from MARGIN_MODEL_M before the first sensor until the last
+    axle is MARGIN_MODEL_M past the last one, and the window covers the compared samples too;
+    ``stretch_m`` = (x_from, x_to) gives the first axle's start and end instead."""
     A, B, C = model.kin
     k = KinematicFit(A, B, C, np.zeros(1), False, 0.0, 0, ())
     vm = vehicle_model(model.scenario.vehicle)
     s = problem.sign
     lo, hi = problem.x_m.min(), problem.x_m.max()
+    if stretch_m is not None:
+        xa, xb = stretch_m
+        t0, t1 = k.time_at(xa), k.time_at(xb)
+        return t0, float(k.position_at(t0)), t1 - t0, abs(float(k.speed_at(t0))), abs(float(k.speed_at(t1)))
     if s > 0:
         xa, xb = lo - MARGIN_MODEL_M, hi + MARGIN_MODEL_M + vm.length_m
     else:
@@ -245,8 +253,8 @@ def model_window(problem: Problem, model: Model):
     return t0, float(k.position_at(t0)), t1 - t0, abs(float(k.speed_at(t0))), abs(float(k.speed_at(t1)))
 
 
-def motion_for(problem: Problem, model: Model) -> tuple[Motion, float, float]:
-    t0, x0, T, v0, v1 = model_window(problem, model)
+def motion_for(problem: Problem, model: Model, stretch_m=None) -> tuple[Motion, float, float]:
+    t0, x0, T, v0, v1 = model_window(problem, model, stretch_m)
     direction = "+x" if problem.sign > 0 else "-x"
     if abs(v1 - v0) < 1e-4 * v0:
         m = Motion(speed_kmh=v0 * 3.6, start_x_m=x0, direction=direction)
@@ -263,8 +271,25 @@ def motion_for(problem: Problem, model: Model) -> tuple[Motion, float, float]:
 
 def predict_full(problem: Problem, model: Model) -> np.ndarray:
     """railedu.solver over the window, in the analysis band at the recording samples (n_c, n_w)."""
-    from railedu.solver import simulate
     motion, t0, T = motion_for(problem, model)
+    return _simulated(problem, model, motion, T, problem.t_s - t0)
+
+
+def predict_stretch(problem: Problem, model: Model, stretch_m, settle_s: float = 0.0):
+    """railedu.solver while the first axle runs over ``stretch_m`` = (x_from, x_to) only:
+    (mask (n_w,) of the recording samples inside the run after its first ``settle_s``,
+    the channels there (n_c, mask.sum())).  A run starts from the quasi-static state, so the
+    difference of two such runs is close to the difference of the full ones (see
+    railedu.diagnose.dynamic, which searches a wheel flat this way)."""
+    motion, t0, T = motion_for(problem, model, stretch_m)
+    tt = problem.t_s - t0
+    mask = (tt >= settle_s) & (tt <= T)
+    return mask, _simulated(problem, model, motion, T, tt[mask])
+
+
+def _simulated(problem: Problem, model: Model, motion: Motion, T: float, t_model: np.ndarray) -> np.ndarray:
+    """The solver's channels for ``motion`` over T, in the analysis band at model times t_model."""
+    from railedu.solver import simulate
     sc = replace(model.scenario, motion=motion, sensors=problem.scenario.sensors,
                  irregularity=irregularity_for(model, motion, problem.sign),
                  solver=replace(model.scenario.solver, dt_s=problem.dt_model_s, t_end_s=T))
@@ -272,10 +297,10 @@ def predict_full(problem: Problem, model: Model) -> np.ndarray:
         warnings.simplefilter("ignore")
         res = simulate(sc)
     fs = 1.0 / res.dt_s
-    out = np.empty_like(problem.y)
+    out = np.empty((problem.n_channels, len(t_model)))
     for c, name in enumerate(res.channels):
         y = lowpass(res.channel(name), problem.cutoff_hz[c], fs)
-        out[c] = np.interp(problem.t_s - t0, res.time_s, y)
+        out[c] = np.interp(t_model, res.time_s, y)
     return _with_gains(model, out)
 
 
