@@ -87,13 +87,17 @@ def test_a_healthy_track_from_another_model_gives_no_finding(healthy):
 def test_another_models_layout_is_found_and_fitted():
     """Axles 2.0 m apart in a bogie and bogie centres 13.0 m apart, believed 2.5 m and 17.0 m: the
     layout is the one finding, to 2 % (two sensor positions 1.2 m apart time the axles to well
-    under a millisecond; measured 2.001 and 13.00)."""
+    under a millisecond; measured 2.001 and 13.00), at the true speed."""
     wagon = presets.zakeri2020_wagon()
     rep = diagnose(foreign_recording(replace(wagon, axle_spacing_m=2.0, bogie_centres_m=13.0)), _believed())
     assert rep.effects == ["vehicle_mismatch"]
     f = rep.findings[0]
     assert f.parameters["axle_spacing_m"] == pytest.approx(2.0, rel=0.02)
     assert f.parameters["bogie_centres_m"] == pytest.approx(13.0, rel=0.02)
+    # the bogie's axles, 2.0 m apart, pass as one bump: no passage matches the believed four axles,
+    # and the speed fitted with the believed wagon is wrong (126.6 km/h); the final model's is 110
+    assert rep.alignment["n_passages"] == 0 and "no passage matched" in rep.summary()
+    assert rep.alignment["final_speed_kmh"] == pytest.approx(110.0, rel=0.01)
 
 
 @pytest.mark.parametrize("acceleration_ms2", [-1.2, 0.9])

@@ -122,9 +122,14 @@ class Report:
     def summary(self) -> str:
         lines = []
         a = self.alignment
-        lines.append(f"Alignment: {a['n_passages']} axle passages; speed {a['speed_kmh']:.1f} km/h "
-                     f"(believed {a['believed_speed_kmh']:.1f}); acceleration {a['acceleration_ms2']:+.2f} m/s^2 "
-                     "from the passage times alone.")
+        if a["n_passages"]:
+            lines.append(f"Alignment: {a['n_passages']} axle passages; speed {a['speed_kmh']:.1f} km/h "
+                         f"(believed {a['believed_speed_kmh']:.1f}); acceleration {a['acceleration_ms2']:+.2f} m/s^2 "
+                         "from the passage times alone.")
+        else:
+            lines.append("Alignment: no passage matched the believed axles (is the vehicle the believed one?), so "
+                         f"the speed was fitted with the believed vehicle: {a['speed_kmh']:.1f} km/h (believed "
+                         f"{a['believed_speed_kmh']:.1f}); the final model runs at {a['final_speed_kmh']:.1f} km/h.")
         for c in self.sensor_checks:
             if c.note() != "ok":
                 lines.append(f"Sensor {c.channel}: {c.note()}.")
@@ -319,6 +324,7 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
     from railedu.motion import kinematics
     believed = float(kinematics(problem.scenario.motion, np.array([0.0])).speed_ms[0]) * 3.6
     alignment = {"speed_kmh": abs(float(base.model.kin[1] + 2 * base.model.kin[2] * t_mid)) * 3.6,
+                 "final_speed_kmh": abs(float(final.model.kin[1] + 2 * final.model.kin[2] * t_mid)) * 3.6,
                  "believed_speed_kmh": believed,
                  "acceleration_ms2": float(2 * k.C * problem.sign),
                  "first_axle_at_first_sensor_s": round(float(k.time_at(problem.x_m[0])), 5),
