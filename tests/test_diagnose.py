@@ -87,6 +87,24 @@ def test_an_axle_layout_is_not_topped_up_by_a_made_up_load():
     assert p["bogie_centres_m"] == pytest.approx(truth["bogie_centres_m"], rel=0.3)
 
 
+def test_a_speed_change_over_a_soft_spot_keeps_the_rate_the_passage_times_give():
+    """Seed 1701 (no benchmark case): 1.19 m/s^2 and a soft spot 0.36 over sleepers 31-35.  The
+    passage times give +1.08 m/s^2 model-free.  Polished on the evidence before the soft spot was
+    modelled, the rate went to 2.33, took up the soft spot's evidence and was the only finding; held
+    by the passage times, the soft spot comes first and the speed change after it.  Tolerances: the
+    targets (+-1 sleeper, 30 %; measured 31-35, 0.408, 1.199)."""
+    case = generate(1701, ("soft_spot", "speed_change"))
+    truth = {e["effect"]: e["parameters"] for e in case.truth["effects"]}
+    rep = diagnose(case.recording, case.scenario)
+    assert sorted(rep.effects) == ["soft_spot", "speed_change"]
+    found = {f.effect: f.parameters for f in rep.findings}
+    assert abs(found["soft_spot"]["from_sleeper"] - truth["soft_spot"]["from_sleeper"]) <= 1
+    assert abs(found["soft_spot"]["to_sleeper"] - truth["soft_spot"]["to_sleeper"]) <= 1
+    assert found["soft_spot"]["stiffness_factor"] == pytest.approx(truth["soft_spot"]["stiffness_factor"], rel=0.3)
+    assert found["speed_change"]["acceleration_ms2"] == pytest.approx(truth["speed_change"]["acceleration_ms2"],
+                                                                      rel=0.3)
+
+
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
     case = generate(37, ("sensor_clipping",))
     rep = diagnose(case.recording, case.scenario)

@@ -108,8 +108,9 @@ def min_load_factor(vehicle) -> float:
 #: healthy generated tracks: 0.04-0.9 % from the true speed); a smaller change over the passage is
 #: not reported as a speed change.
 SPEED_MIN_CHANGE = 0.01
-#: The kinematics are polished on the evidence (Nelder-Mead from the least squares' solution: first
-#: steps 5 mm, 0.1 m/s and 2 SPEED_POLISH_HALF_ACC m/s^2; at most SPEED_POLISH_MAXFEV surrogate runs).
+#: Where no axle was timed model-free the kinematics are polished on the evidence (Nelder-Mead from the
+#: least squares' solution: first steps 5 mm, 0.1 m/s and 2 SPEED_POLISH_HALF_ACC m/s^2; at most
+#: SPEED_POLISH_MAXFEV surrogate runs).
 SPEED_POLISH_HALF_ACC = 0.5
 SPEED_POLISH_MAXFEV = 80
 #: ... and the polished kinematics replace the least squares' only when the surrogate's -2 log L falls by
@@ -131,6 +132,11 @@ def passage_span_s(problem, kin, vehicle) -> tuple[float, float]:
     if problem.sign > 0:
         return k.time_at(lo), k.time_at(hi + o_last)
     return k.time_at(hi), k.time_at(lo - o_last)
+
+
+def _polished(x, u):
+    """(position, speed, half acceleration) at the middle time moved by the polish's u (see below)."""
+    return [x[0] + 0.005 * u[0], x[1] + 0.1 * u[1], float(np.clip(x[2] + SPEED_POLISH_HALF_ACC * u[2], -1.5, 1.5))]
 
 
 def fit_speed_change(fitter, structure=None):
@@ -161,17 +167,19 @@ def fit_speed_change(fitter, structure=None):
 
     # the least squares weigh the raw residual; the evidence fits the track's scatter, a time shift
     # and a speed scale as well, and can prefer another rate (701, a speed change over a deep soft
-    # spot: 0.52 m/s^2 from the least squares, 1.32 from the evidence, 1.37 true): polished on the
-    # evidence, and kept only when it gains beyond SPEED_POLISH_MIN_GAIN
-    def evidence(u):
-        return fitter.objective(fitter.surrogate(replace(st.model, kin=kin_of(
-            [x[0] + 0.005 * u[0], x[1] + 0.1 * u[1], float(np.clip(x[2] + SPEED_POLISH_HALF_ACC * u[2], -1.5, 1.5))]))))
-    pol = minimize(evidence, [0.0, 0.0, 0.0], method="Nelder-Mead",
-                   options={"initial_simplex": np.vstack([np.zeros(3), np.eye(3)]), "xatol": 0.02, "fatol": 0.2,
-                            "maxfev": SPEED_POLISH_MAXFEV})
-    if pol.fun < o - SPEED_POLISH_MIN_GAIN:
-        u = pol.x
-        x = [x[0] + 0.005 * u[0], x[1] + 0.1 * u[1], float(np.clip(x[2] + SPEED_POLISH_HALF_ACC * u[2], -1.5, 1.5))]
+    # spot: 0.52 m/s^2 from the least squares, 1.32 from the evidence, 1.37 true).  Where no axle was
+    # timed model-free the waveforms are all there is, and the rate is polished on the evidence (kept
+    # when it gains beyond SPEED_POLISH_MIN_GAIN); where the passage times give the rate, they hold it
+    # (1701: polished before its soft spot was modelled, the rate went from 1.45 to 2.33 for a true
+    # 1.19, took up the soft spot's evidence and was accepted in its place)
+    if p.kin.n_passages == 0:
+        def evidence(u):
+            return fitter.objective(fitter.surrogate(replace(st.model, kin=kin_of(_polished(x, u)))))
+        pol = minimize(evidence, [0.0, 0.0, 0.0], method="Nelder-Mead",
+                       options={"initial_simplex": np.vstack([np.zeros(3), np.eye(3)]), "xatol": 0.02,
+                                "fatol": 0.2, "maxfev": SPEED_POLISH_MAXFEV})
+        if pol.fun < o - SPEED_POLISH_MIN_GAIN:
+            x = _polished(x, pol.x)
     model = replace(st.model, kin=kin_of(x))
     pred = fitter.surrogate(model)
     kin = model.kin
