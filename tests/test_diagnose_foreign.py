@@ -28,19 +28,20 @@ from railedu.vehicle import vehicle_model
 
 SENSORS = (Sensor("rail_deflection_mm", 17.4), Sensor("rail_deflection_mm", 18.6),
            Sensor("sleeper_deflection_mm", 17.4))
-START_X_M = 2.0
+START_X_M = {"+x": 2.0, "-x": 33.5}      # the first axle's start, running towards +x or -x
 
 
-def _believed(speed_kmh=110.0):
+def _believed(speed_kmh=110.0, direction="+x"):
     return Scenario(track=presets.zakeri2020_track(), vehicle=presets.zakeri2020_wagon(),
-                    motion=Motion(speed_kmh=speed_kmh, start_x_m=START_X_M), sensors=SENSORS,
-                    solver=SolverSettings(dt_s=1e-4, t_end_s=1.4), name="believed")
+                    motion=Motion(speed_kmh=speed_kmh, start_x_m=START_X_M[direction], direction=direction),
+                    sensors=SENSORS, solver=SolverSettings(dt_s=1e-4, t_end_s=1.4), name="believed")
 
 
 def foreign_recording(vehicle=None, speed_kmh=110.0, acceleration_ms2=0.0, load_factor=1.0,
-                      fs_hz=2000.0, seed=5):
+                      fs_hz=2000.0, seed=5, direction="+x"):
     """The closed-form recording of the module docstring (a Recording) for ``vehicle`` (default
-    the preset wagon) running from START_X_M at ``speed_kmh``, speeding up at ``acceleration_ms2``."""
+    the preset wagon) running from START_X_M towards ``direction`` at ``speed_kmh``, speeding up at
+    ``acceleration_ms2``."""
     track = presets.zakeri2020_track()
     vm = vehicle_model(vehicle or presets.zakeri2020_wagon())
     EI = track.rail.E_Pa * track.rail.I_m4
@@ -50,13 +51,14 @@ def foreign_recording(vehicle=None, speed_kmh=110.0, acceleration_ms2=0.0, load_
     damping = (track.ballast.c_Ns_per_m / 2) / track.sleeper_spacing_m   # a bed's damping [N s/m^2]
     v0 = speed_kmh / 3.6
     t = np.arange(0.0, (40.0 + vm.length_m) / v0, 1.0 / fs_hz)
-    x1 = START_X_M + v0 * t + 0.5 * acceleration_ms2 * t**2          # first axle [m]
+    sign = 1.0 if direction == "+x" else -1.0
+    x1 = START_X_M[direction] + sign * (v0 * t + 0.5 * acceleration_ms2 * t**2)     # first axle [m]
     v = v0 + acceleration_ms2 * t
     data = np.zeros((len(SENSORS), len(t)))
     for j, (offset, P) in enumerate(zip(vm.axle_offsets_m, vm.static_wheel_load_N)):
-        xj = x1 - offset
+        xj = x1 - sign * offset
         for i, s in enumerate(SENSORS):
-            xi = s.x_m - xj
+            xi = sign * (s.x_m - xj)            # ahead of the wheel positive
             near = np.abs(xi) < 12.0            # exp(-beta 12 m) ~ 3e-7 of the peak beyond
             w = np.zeros_like(t)
             for k in np.flatnonzero(near):      # the speed changes along the passage
@@ -119,3 +121,16 @@ def test_another_models_lighter_train_is_named_as_load_or_track_stiffness(health
     level = rep.localisation["deflection_level"] / healthy.localisation["deflection_level"]
     assert level == pytest.approx(0.6, rel=0.03)
     assert rep.level_named
+
+
+@pytest.mark.parametrize("acceleration_ms2", [0.0, -1.2])
+def test_a_train_running_towards_minus_x_is_diagnosed_alike(acceleration_ms2):
+    """The same closed-form train running from x = 33.5 m towards -x (the believed scenario says so):
+    no finding on the healthy track, the braking found to 10 % as towards +x."""
+    rep = diagnose(foreign_recording(acceleration_ms2=acceleration_ms2, direction="-x"), _believed(direction="-x"))
+    if acceleration_ms2 == 0.0:
+        assert rep.findings == ()
+        assert 0.9 < rep.localisation["deflection_level"] < 1.1
+    else:
+        assert rep.effects == ["speed_change"]
+        assert rep.findings[0].parameters["acceleration_ms2"] == pytest.approx(acceleration_ms2, rel=0.10)

@@ -50,6 +50,20 @@ def test_an_inverted_deflection_sensor_is_found_and_only_a_deflection_one():
     assert not sensors.check_channel("sleeper_deflection_mm@1.00", noise)[0].inverted
 
 
+@pytest.mark.parametrize("B, C", [(25.0, -0.6), (25.0, 0.6), (-25.0, 0.6), (-25.0, -0.6), (-25.0, 0.0)])
+def test_the_time_an_axle_reaches_a_point_is_the_root_it_runs_into(B, C):
+    """x1(t) = A + B t + C t^2 reaches x = 18 m first at the smaller positive root of the quadratic
+    (numpy's roots as the reference), whichever way the train runs (B < 0: towards -x) and whether it
+    speeds up or brakes.  The former formula took the far root for B < 0 (a train towards -x at t ~ B / C:
+    40 s instead of 0.6 s), and the passage window came out empty.  To 1e-9 s (rounding)."""
+    from railedu.diagnose.align import KinematicFit
+    A = 2.0 if B > 0 else 33.0
+    k = KinematicFit(A, B, C, np.zeros(1), False, 0.0, 0, ())
+    roots = np.roots([C, B, A - 18.0]) if C else np.array([(18.0 - A) / B])
+    first = min(r.real for r in roots if abs(r.imag) < 1e-12 and r.real > 0)
+    assert k.time_at(18.0) == pytest.approx(first, abs=1e-9)
+
+
 def test_kinematics_recover_speed_and_acceleration_from_passage_times():
     # first axle x1(t) = 2 + 25 t - 0.6 t^2 (braking at 1.2 m/s^2); axles 0, 2.5, 17, 19.5 m behind
     offsets = np.array([0.0, 2.5, 17.0, 19.5])

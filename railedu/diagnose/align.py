@@ -59,11 +59,13 @@ class KinematicFit:
         return self.A + self.B * t + self.C * t * t
 
     def time_at(self, x_m: float) -> float:
-        """Recording time [s] at which the first axle is at x [m]."""
+        """Recording time [s] at which the first axle is at x [m]: the root of C t^2 + B t + A = x
+        that tends to (x - A) / B as C -> 0, in the form that holds for either sign of B (a train
+        running towards -x has B < 0):  t = 2 (x - A) / (B + sign(B) sqrt(B^2 + 4 C (x - A)))."""
         if abs(self.C) < 1e-12:
             return (x_m - self.A) / self.B
         disc = self.B**2 + 4 * self.C * (x_m - self.A)
-        return (-self.B + np.sqrt(max(disc, 0.0))) / (2 * self.C)
+        return 2 * (x_m - self.A) / (self.B + np.copysign(np.sqrt(max(disc, 0.0)), self.B))
 
 
 @lru_cache(maxsize=64)
