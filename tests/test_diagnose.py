@@ -105,6 +105,27 @@ def test_a_speed_change_over_a_soft_spot_keeps_the_rate_the_passage_times_give()
                                                                       rel=0.3)
 
 
+@pytest.mark.parametrize("seed, effect", [(1802, "unsupported_sleeper"), (1801, "wheel_flat")])
+def test_a_train_running_towards_minus_x_is_diagnosed_alike(seed, effect):
+    """Generated recordings of a train coming from the far end (direction -x): the hanging sleeper
+    found where it is, the flat on its wheel, where it strikes and as deep as it is.  Every sign of
+    the travel direction is used here (passage window, kinematics, the flat's short runs and its
+    impact point).  Tolerances: the targets (+-1 sleeper, 30 %); the impact point to 10 cm (the
+    search's reach is 12 cm around the burst; measured: sleeper 27 exactly; wheel 4, 1.181 mm for
+    1.275, 20.46 m for 20.50)."""
+    case = generate(seed, (effect,), direction="-x")
+    truth = case.truth["effects"][0]["parameters"]
+    rep = diagnose(case.recording, case.scenario)
+    assert rep.effects == [effect]
+    p = rep.findings[0].parameters
+    if effect == "unsupported_sleeper":
+        assert abs(p["sleeper"] - truth["sleeper"]) <= 1
+    else:
+        assert p["wheel"] == truth["wheel"]
+        assert p["depth_mm"] == pytest.approx(truth["depth_mm"], rel=0.3)
+        assert abs(rep.findings[0].where["x_m"] - truth["impact_x_m"]) < 0.10
+
+
 def test_clipping_is_reported_as_a_sensor_fault_not_as_physics():
     case = generate(37, ("sensor_clipping",))
     rep = diagnose(case.recording, case.scenario)

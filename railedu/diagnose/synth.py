@@ -16,7 +16,9 @@ tracks do, whether or not an effect is concealed:
 * supports: every sleeper's ballast and subgrade stiffness times a lognormal factor
   (sigma 0.15, "support scatters by ~15 %"), every pad times a factor within +-25 %,
   the pad and ballast dashpots times 0.7 to 1.4;
-* vehicle: car-body mass within a few per cent of the believed one; speed within +-5 %;
+* vehicle: car-body mass within a few per cent of the believed one; speed within +-5 %; the train
+  runs towards +x (the benchmark's cases), or with ``direction="-x"`` from the far end (the same
+  draws, the start and the end of the run mirrored about the sensors);
 * sensors: anti-alias filter, resampling, white noise, offsets, unknown time zero; as effects,
   a clipped channel or a deflection channel with a wrong gain (0.6-0.8 or 1.25-1.6).
 
@@ -84,11 +86,11 @@ def _channels_for(rng, effects, k0: int, spacing: float):
 
 
 def scenario_toml(speed_kmh: float, start_x_m: float, sensors, track_preset="zakeri2020",
-                  vehicle_preset="zakeri2020_wagon") -> str:
+                  vehicle_preset="zakeri2020_wagon", direction: str = "+x") -> str:
     """The believed scenario as a TOML file text (the format of docs/scenario.md)."""
     lines = ["# the scenario the user believes", "[track]", f'preset = "{track_preset}"', "",
              "[vehicle]", f'preset = "{vehicle_preset}"', "", "[motion]", f"speed_kmh = {speed_kmh:.3f}",
-             f"start_x_m = {start_x_m:.3f}", ""]
+             f"start_x_m = {start_x_m:.3f}"] + ([f'direction = "{direction}"'] if direction != "+x" else []) + [""]
     for s in sensors:
         lines += ["[[sensors]]", f'quantity = "{s.quantity}"', f"x_m = {s.x_m:.2f}", ""]
     return "\n".join(lines)
@@ -100,7 +102,7 @@ def _gap_closes(sc) -> bool:
     return bool(res.gap_force_N.size and res.gap_force_N.max() > 0)
 
 
-def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
+def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x, sign=1.0):
     """(truth entry, track, vehicle, irregularity pieces, motion override, sensor fault).
 
     The sensor fault is ("clip", channel index, share of the peak) or ("gain", channel index, gain)."""
@@ -135,7 +137,7 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
         length = 1e3 * math.sqrt(8 * R * depth * 1e-3) * float(rng.uniform(0.9, 1.1))
         target = sensors[0].x_m + float(rng.uniform(-0.4, 0.4))
         o = vm.axle_offsets_m[wheel - 1]
-        phase = (target + o - start_x) % (2 * math.pi * R)
+        phase = (sign * (target - start_x) + o) % (2 * math.pi * R)     # rolled when the wheel is there
         flat = WheelFlat(wheel, round(depth, 3), round(length, 2), phase_m=phase)
         truth["parameters"] = {"wheel": wheel, "depth_mm": round(depth, 3), "impact_x_m": round(target, 3)}
     elif name == "rail_corrugation":
@@ -171,8 +173,9 @@ def _draw_effect(rng, name, k0, sensors, track, vehicle, spacing, start_x):
     return truth, track, vehicle, irr, flat, motion, fault
 
 
-def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
-    """One recording with ``effects`` (names from EFFECTS) concealed; see the module docstring."""
+def generate(seed: int, effects=(), noise_scale: float = 1.0, direction: str = "+x") -> Case:
+    """One recording with ``effects`` (names from EFFECTS) concealed; see the module docstring.
+    ``direction`` "-x": the train comes from the far end (the same draws, the start mirrored)."""
     from railedu.solver import simulate
     rng = np.random.default_rng(seed)
     nominal_track = presets.zakeri2020_track()
@@ -183,7 +186,9 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
     sensors = _channels_for(rng, effects, k0, spacing)
     v_believed = float(rng.uniform(70.0, 120.0))
     v_true = v_believed * (1 + float(rng.uniform(-SPEED_SCATTER_HALF_RANGE, SPEED_SCATTER_HALF_RANGE)))
-    start_x = min(s.x_m for s in sensors) - float(rng.uniform(14.0, 18.0))
+    sign = 1.0 if direction == "+x" else -1.0
+    run_in = float(rng.uniform(14.0, 18.0))
+    start_x = min(s.x_m for s in sensors) - run_in if sign > 0 else max(s.x_m for s in sensors) + run_in
     # the "real" track and vehicle
     support = np.exp(SUPPORT_SCATTER_SIGMA * rng.standard_normal(n))
     pads = 1 + rng.uniform(-PAD_SCATTER_HALF_RANGE, PAD_SCATTER_HALF_RANGE, n)
@@ -200,26 +205,27 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
     truths, irr_profile, flats, acc, fault = [], None, (), None, None
     for name in effects:
         t, track, vehicle, irr, flat, motion, flt = _draw_effect(rng, name, k0, sensors, track, vehicle,
-                                                                 spacing, start_x)
+                                                                 spacing, start_x, sign)
         truths.append(t)
         irr_profile = irr or irr_profile
         flats = flats + ((flat,) if flat else ())
         acc = motion if motion is not None else acc
         fault = flt or fault
     if acc is None:
-        motion = Motion(speed_kmh=v_true, start_x_m=start_x)
+        motion = Motion(speed_kmh=v_true, start_x_m=start_x, direction=direction)
     else:
         over = 80.0
         v0 = v_true / 3.6
         v1 = math.sqrt(max(v0**2 + 2 * acc * over, (0.3 * v0) ** 2))
         motion = Motion(speed_kmh=None, profile="constant_acceleration", v_start_kmh=v_true,
-                        v_end_kmh=v1 * 3.6, over_m=over, start_x_m=start_x)
+                        v_end_kmh=v1 * 3.6, over_m=over, start_x_m=start_x, direction=direction)
         # the answer key: speeds when the first axle reaches the first and the last sensor
         xs = [s.x_m for s in sensors]
         for t in truths:
             if t["effect"] == "speed_change":
-                va = math.sqrt(v0**2 + 2 * acc * (min(xs) - start_x))
-                vb = math.sqrt(v0**2 + 2 * acc * (max(xs) + vehicle_model(vehicle).length_m - start_x))
+                first, last = (min(xs), max(xs)) if sign > 0 else (max(xs), min(xs))
+                va = math.sqrt(v0**2 + 2 * acc * sign * (first - start_x))
+                vb = math.sqrt(v0**2 + 2 * acc * (sign * (last - start_x) + vehicle_model(vehicle).length_m))
                 t["parameters"].update(v_start_kmh=round(va * 3.6, 2), v_end_kmh=round(vb * 3.6, 2))
     irregularity = None
     if irr_profile is not None or flats:
@@ -227,9 +233,10 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
             irregularity = Irregularity(kind="profile", x_m=irr_profile[0], z_mm=irr_profile[1], wheel_flats=flats)
         else:
             irregularity = Irregularity(kind="none", wheel_flats=flats)
-    x_end = max(s.x_m for s in sensors) + vehicle_model(vehicle).length_m + float(rng.uniform(10.0, 14.0))
+    run_out = vehicle_model(vehicle).length_m + float(rng.uniform(10.0, 14.0))
+    x_end = max(s.x_m for s in sensors) + run_out if sign > 0 else min(s.x_m for s in sensors) - run_out
     from railedu.motion import time_to_travel_s
-    t_end = time_to_travel_s(motion, x_end - start_x)
+    t_end = time_to_travel_s(motion, sign * (x_end - start_x))
     true_sc = Scenario(track=track, vehicle=vehicle, motion=motion, irregularity=irregularity, sensors=sensors,
                        solver=SolverSettings(dt_s=1e-4, t_end_s=t_end), name="truth")
     for t in truths:
@@ -269,7 +276,7 @@ def generate(seed: int, effects=(), noise_scale: float = 1.0) -> Case:
                 t["parameters"] = {"channel": c, "limit": round(abs(lim), 5)}
     rec = shift_time(rec, float(rng.uniform(-3.0, 5.0)))
     rec = replace(rec, metadata={"source": "railedu synth (higher-fidelity model)", "seed": str(seed)})
-    toml = scenario_toml(v_believed, start_x, sensors)
+    toml = scenario_toml(v_believed, start_x, sensors, direction=direction)
     import tomllib
     believed = scenario_from_dict(tomllib.loads(toml), name=f"case{seed}")
     truth = {"effects": truths, "sensor_sleeper": k0, "speed_kmh": round(v_true, 3),
