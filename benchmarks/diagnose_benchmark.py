@@ -10,6 +10,7 @@ recording and the believed scenario; the answer key is compared afterwards.
     python benchmarks/diagnose_benchmark.py --quick          # a few cases
     python benchmarks/diagnose_benchmark.py --calibrate 30   # null Delta BIC for the threshold
     python benchmarks/diagnose_benchmark.py --calibrate-later 20   # Delta BIC of false later-round candidates
+    python benchmarks/diagnose_benchmark.py --direction=-x  # the same cases, trains from the far end
 
 Rates carry 95 % Wilson intervals; medians a bootstrap 95 % interval (seeded).
 """
@@ -178,10 +179,10 @@ def excess_reduction(rep, noise_sd: dict) -> float:
 
 
 def run_case(args):
-    seed, effects, threshold, max_findings = args
+    seed, effects, threshold, max_findings, *rest = args
     from railedu.diagnose import diagnose
     from railedu.diagnose.synth import generate
-    case = generate(seed, effects)
+    case = generate(seed, effects, direction=rest[0] if rest else "+x")
     t = time.perf_counter()
     kw = {} if threshold is None else {"threshold": threshold}
     rep = diagnose(case.recording, case.scenario, max_findings=max_findings, **kw)
@@ -286,6 +287,8 @@ def main(argv=None):
     ap.add_argument("--calibrate-later", type=int, default=0,
                     help="run N single-effect cases, print the Delta BIC of false later-round candidates")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--direction", default="+x", choices=("+x", "-x"),
+                    help="the trains' direction (-x: the same cases, coming from the far end)")
     ap.add_argument("--json", default=None, help="write the per-case results here")
     ap.add_argument("--markdown", default=None, help="write the table here")
     args = ap.parse_args(argv)
@@ -294,7 +297,7 @@ def main(argv=None):
     elif args.calibrate_later:
         jobs, fn = list(LATER_CALIBRATION_SEEDS[:args.calibrate_later]), run_later_statistic
     else:
-        jobs, fn = [(s, e, None, 3) for s, e in cases(args.quick)], run_case
+        jobs, fn = [(s, e, None, 3, args.direction) for s, e in cases(args.quick)], run_case
     t0 = time.perf_counter()
     results = []
     with Pool(args.jobs) as pool:

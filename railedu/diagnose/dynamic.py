@@ -102,8 +102,8 @@ def stretch_search(fitter, wheel: int):
 
     Both runs start from the same quasi-static state, so their start cancels.  What the short
     run leaves out is the flat's strikes further away, through the vehicle's bounce (on benchmark
-    106: about 10 % of the flat's change, a shift of -2 log L that moves little with the depth or
-    the point); the fit corrects for it with one full run (``fit_wheel_flat``)."""
+    106: 4-16 % of the flat's change per channel, a shift of -2 log L that moves little with the
+    depth or the point); the fit corrects for it with one full run (``fit_wheel_flat``)."""
     p, st = fitter.problem, fitter.state
     o = vehicle_model(st.model.scenario.vehicle).axle_offsets_m[wheel - 1]
     s = p.sign
@@ -116,7 +116,6 @@ def stretch_search(fitter, wheel: int):
     mask, base = predict_stretch(p, st.model, span, settle)
 
     def predict(model, correction=0.0):
-        fitter.n_stretch = getattr(fitter, "n_stretch", 0) + 1
         _, y = predict_stretch(p, model, span, settle)
         out = st.full + correction
         out[:, mask] += y - base

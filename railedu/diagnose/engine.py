@@ -54,6 +54,11 @@ DYNAMIC = ("wheel_flat", "rail_corrugation")
 #: The surrogate is approximate: a candidate within this of its threshold is still simulated and
 #: judged with the solver (the acceptance itself is always on the solver's Delta BIC).
 SCREEN_MARGIN = 25.0
+#: ... except the pads once the model holds a flat or a corrugation: the pads set how the rail answers
+#: that excitation, which the quasi-static surrogate does not see (702 run towards -x: pads 0.40 times
+#: as stiff after a corrugation, Delta BIC 14 on the surrogate and 143 with the solver), so a pad
+#: candidate is then always simulated.
+SCREENED_OUT_BY_DYNAMICS = ("pad_stiffness",)
 #: A soft spot over at most this many sleepers is as narrow as one unsupported sleeper's basin.
 NARROW_SPAN = 2
 
@@ -254,7 +259,9 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
             tried = cands
             # the strongest evidence first, among those near enough to their own threshold
             cands.sort(key=lambda t: -t[2])
-            eligible = [t for t in cands if t[2] > _threshold(t[0].key, threshold, round_) - SCREEN_MARGIN]
+            dynamic = bool(state.model.flats) or state.model.corrugation is not None
+            eligible = [t for t in cands if t[2] > _threshold(t[0].key, threshold, round_) - SCREEN_MARGIN
+                        or (dynamic and t[0].key in SCREENED_OUT_BY_DYNAMICS)]
             for hyp, c, dbic in eligible[:MAX_JUDGED]:
                 f = _fitter_for(hyp, fitters)
                 judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log)
