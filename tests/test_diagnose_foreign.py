@@ -134,3 +134,20 @@ def test_a_train_running_towards_minus_x_is_diagnosed_alike(acceleration_ms2):
     else:
         assert rep.effects == ["speed_change"]
         assert rep.findings[0].parameters["acceleration_ms2"] == pytest.approx(acceleration_ms2, rel=0.10)
+
+
+@pytest.mark.parametrize("acceleration_ms2", [0.0, -1.2])
+def test_another_models_six_axle_locomotive(acceleration_ms2):
+    """The field test's locomotive (two three-axle bogies, axles 1.7 m apart): its bogie's axles pass
+    the sensors as one bump, so no axle is timed model-free and the speed and its change come from the
+    waveforms alone (the least squares; the polish on the evidence gains under its 10 here and is not
+    kept).  Healthy: no finding; braking at 1.2 m/s^2 found to 10 % (measured -1.252, Delta BIC 47.9)."""
+    loco = presets.field_locomotive()
+    rep = diagnose(foreign_recording(vehicle=loco, acceleration_ms2=acceleration_ms2),
+                   replace(_believed(), vehicle=loco))
+    assert rep.alignment["n_passages"] == 0
+    if acceleration_ms2 == 0.0:
+        assert rep.findings == ()
+    else:
+        assert rep.effects == ["speed_change"]
+        assert rep.findings[0].parameters["acceleration_ms2"] == pytest.approx(acceleration_ms2, rel=0.10)
