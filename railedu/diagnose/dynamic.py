@@ -182,8 +182,9 @@ def fit_wheel_flat(fitter, structure=None):
     ld1, fx1 = minimise_1d(lambda g: f(g, x_imp), ld - FLAT_POLISH_LOG_REACH, ld + FLAT_POLISH_LOG_REACH, 0.02)
     if fx1 < fx and abs(ld1 - ld) > 1e-3:
         pred1 = fitter.full(make(np.exp(ld1), x_imp))
-        if fitter.objective(pred1) < fx:
-            ld, pred, fx = ld1, pred1, fitter.objective(pred1)
+        fx1 = fitter.objective(pred1)
+        if fx1 < fx:
+            ld, pred, fx = ld1, pred1, fx1
     model = make(np.exp(ld), x_imp)
     # the depth's interval with the impact point held, its ends to 2 % (corrected stand-in)
     a, b = interval_1d(lambda g: f(g, x_imp) - f(ld, x_imp) + fx, ld, fx, d_lo, d_hi, xtol=0.02)
