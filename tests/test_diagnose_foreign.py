@@ -61,9 +61,13 @@ def foreign_recording(vehicle=None, speed_kmh=110.0, acceleration_ms2=0.0, load_
             xi = sign * (s.x_m - xj)            # ahead of the wheel positive
             near = np.abs(xi) < 12.0            # exp(-beta 12 m) ~ 3e-7 of the peak beyond
             w = np.zeros_like(t)
-            for k in np.flatnonzero(near):      # the speed changes along the passage
-                w[k] = boef.moving_load_deflection_m(xi[k], load_factor * P, v[k], EI,
-                                                     track.rail.mass_kg_per_m, modulus, damping)
+            if acceleration_ms2 == 0.0:         # one speed: one steady-state shape for every sample
+                w[near] = boef.moving_load_deflection_m(xi[near], load_factor * P, v0, EI,
+                                                        track.rail.mass_kg_per_m, modulus, damping)
+            else:                               # the speed changes along the passage
+                for k in np.flatnonzero(near):
+                    w[k] = boef.moving_load_deflection_m(xi[k], load_factor * P, v[k], EI,
+                                                         track.rail.mass_kg_per_m, modulus, damping)
             data[i] += 1e3 * w * (k_s / k_bs if s.quantity.startswith("sleeper") else 1.0)
     rec = Recording(t, tuple(f"{s.quantity}@{s.x_m:.2f}" for s in SENSORS), data,
                     {"source": "closed form, infinite rail on a Winkler bed"})
