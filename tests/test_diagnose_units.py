@@ -280,6 +280,48 @@ def _recording_of(track, speed_kmh=110.0, irregularity=None, acceleration=False,
     return add_noise(rec, noise, seed=3), believed
 
 
+def test_a_closing_gap_scales_with_the_axle_load():
+    """Quasi-statically the rail over a sleeper with a ballast gap is piecewise linear, the closed
+    branch with the pre-load k_g g: u(s P, s g) = s u(P, g).  A gap fitted under the believed load
+    is therefore the true gap over the load factor, and a load change takes the gaps with it
+    (hypotheses.scaled_gaps); taking the load out again (joint.without) gives the gap back, and the
+    gap finding reports the gap the final model holds (hypotheses.with_final_gap).  Tolerance:
+    1e-9 of the peak (one linear solve per branch; the gap closes under the middle wheels)."""
+    from dataclasses import replace
+    from railedu.diagnose import hypotheses as H, joint, quasistatic
+    from railedu.diagnose.fit import Candidate
+    from railedu.diagnose.problem import Model
+    from railedu.scenario import Scenario
+    from railedu.motion import Motion
+    from railedu.track import Defect
+    track = presets.zakeri2020_track()
+    gapped = replace(track, defects=(Defect("unsupported_sleeper", sleeper=30, gap_mm=0.4),))
+    x_wheel = np.linspace(12.0, 22.0, 201)[:, None] + np.array([0.0, 2.5])[None, :]
+    loads = np.array([90e3, 90e3])
+    s = 0.6
+    u = quasistatic.deflection_m(quasistatic.influence_lines(gapped, ("rail_deflection_mm",), (17.4,)),
+                                 x_wheel, loads)
+    scaled = H.scaled_gaps(gapped, s)
+    assert scaled.defects[0].gap_mm == pytest.approx(0.24)
+    us = quasistatic.deflection_m(quasistatic.influence_lines(scaled, ("rail_deflection_mm",), (17.4,)),
+                                  x_wheel, s * loads)
+    open_ = quasistatic.deflection_m(quasistatic.influence_lines(track, ("rail_deflection_mm",), (17.4,)),
+                                     x_wheel, loads)
+    assert np.max(np.abs(u - open_)) > 0.05 * np.max(np.abs(u))      # the gap closes: the branches differ
+    assert np.max(np.abs(us - s * u)) < 1e-9 * np.max(np.abs(u))
+    # the load candidate's change taken out again, and the gap finding read from the final model
+    wagon = presets.zakeri2020_wagon()
+    sc = Scenario(track=gapped, vehicle=wagon, motion=Motion(speed_kmh=80.0), sensors=())
+    before = Model(sc, (0.0, 22.0, 0.0))
+    loaded = replace(before, scenario=replace(sc, vehicle=H.scaled_vehicle(wagon, s), track=scaled))
+    out = joint.without(loaded, before, loaded)
+    assert out.scenario.vehicle == wagon and out.scenario.track.defects[0].gap_mm == pytest.approx(0.4)
+    gap_finding = Candidate("unsupported_sleeper", "unsupported_sleeper", {"sleeper": 30, "gap_mm": 0.4}, before,
+                            0.0, None, 2, intervals={"gap_mm": [0.3, 0.5]})
+    final = H.with_final_gap(gap_finding, loaded)
+    assert final.parameters["gap_mm"] == pytest.approx(0.24) and final.intervals["gap_mm"] == [0.18, 0.3]
+
+
 def test_the_shear_discrepancy_term_is_one_timoshenko_rail():
     """Recorded on a Timoshenko rail, fitted with the believed Euler-Bernoulli one: the rail-shear
     column (Timoshenko minus Euler-Bernoulli, quasi-static) takes the whole difference with a
@@ -482,6 +524,34 @@ def test_a_different_axle_layout_is_found_and_its_interval_holds_the_truth():
         assert lo <= true <= hi
         # two sensor positions 1.2 m apart time the axles to well under a millisecond: 2 %
         assert f.parameters[key] == pytest.approx(true, rel=0.02)
+
+
+def test_an_accepted_layout_is_fitted_again_with_the_later_effects_in_the_model():
+    """A wagon with 2.2 m axle spacing and 12.0 m bogie centres passes over a hanging sleeper.  A
+    layout fitted while the sleeper was missing from the model is off (benchmark 707 run towards -x:
+    1.93 / 14.18 m for 2.04 / 14.51 m, and the sleeper then failed its cross-validation).  Realigned
+    with the sleeper in the model, the layout is fitted again (refine.refit_layout); the believed
+    vehicle is never refitted.  Tolerance: 0.5 % after two realignments (solver data, 3 um noise;
+    measured 0.9 % after one, 0.02 % after two; the layout alone is found to 0.01 %, the test above)."""
+    from dataclasses import replace
+    from railedu.diagnose import engine, refine
+    from railedu.diagnose.problem import build_problem
+    from railedu.track import Defect
+    track = presets.zakeri2020_track()
+    hanging = replace(track, defects=(Defect("unsupported_sleeper", sleeper=30, gap_mm=None),))
+    wagon = presets.zakeri2020_wagon()
+    rec, believed = _recording_of(hanging, vehicle=replace(wagon, axle_spacing_m=2.2, bogie_centres_m=12.0))
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    assert not refine.layout_changed(problem, state.model)
+    off = replace(wagon, axle_spacing_m=2.05, bogie_centres_m=11.6)
+    model = replace(state.model, scenario=replace(state.model.scenario, track=hanging, vehicle=off))
+    before = refine.state_of(problem, scorer, model)
+    after = refine.realign(problem, scorer, refine.realign(problem, scorer, before))     # as in a refinement
+    assert after.obj < before.obj
+    v = after.model.scenario.vehicle
+    assert v.axle_spacing_m == pytest.approx(2.2, rel=0.005)
+    assert v.bogie_centres_m == pytest.approx(12.0, rel=0.005)
 
 
 def test_a_layout_whose_bogie_axles_pass_as_one_bump_is_still_found():

@@ -296,6 +296,10 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
     state, accepted = joint.refit_jointly(
         problem, scorer, state, accepted, confirm=confirm, say=say,
         fitter_for=lambda hyp, st: _fitter_for(hyp, _fitters(problem, scorer, quasi_scorer, st)))
+    # an accepted axle layout is fitted again at every realignment (railedu.diagnose.refine.refit_layout),
+    # a closing gap scaled by a later load change (railedu.diagnose.hypotheses.scaled_gaps)
+    accepted = [(h, layout.as_refitted(c, problem.scenario.vehicle, state.model) if h.key == "vehicle_layout"
+                 else H.with_final_gap(c, state.model), d, b) for h, c, d, b in accepted]
     say("writing the report", 0.95)
     return make_report(problem, scorer, base_state, state, accepted, ambiguities, log,
                        wall_s=time.perf_counter() - t_start, n_full=n_full, threshold=threshold,

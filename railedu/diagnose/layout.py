@@ -51,7 +51,7 @@ def layout_signature(problem, vehicle) -> bool:
     return False
 
 
-def _measured_layout(problem, veh, C: float):
+def measured_layout(problem, veh, C: float):
     """(axle spacing, bogie centres, A, B) from the free-offset fit of the passage times, its
     x = A + B t + C t^2 taken at the model's C (matched in position and speed at the middle of
     the passages); None with one sensor position or a pattern that is not two bogies."""
@@ -99,7 +99,7 @@ def fit_vehicle_layout(fitter, structure=None):
     if not isinstance(veh, RailVehicle) or (structure is None and not layout_signature(p, veh)):
         return None
     A, B, C = st.model.kin
-    measured = _measured_layout(p, veh, C)
+    measured = measured_layout(p, veh, C)
     starts = [(veh.axle_spacing_m, veh.bogie_centres_m)] + ([measured[:2]] if measured else [])
     merged = _merged_bogie_centres(p, veh, B)
     if measured is None and merged is not None:
@@ -138,9 +138,6 @@ def fit_vehicle_layout(fitter, structure=None):
     scale, shape = np.sqrt(r1 * r2), r1 / r2
     if abs(shape - 1) < LAYOUT_MIN_SHAPE and abs(np.log(scale)) < LAYOUT_MIN_SCALE:
         return None     # the believed layout scaled by a few per cent: a speed error, not another vehicle
-    params = {"detail": f"axle layout: axles {x[0]:.2f} m apart in a bogie (believed {veh.axle_spacing_m:.2f} m), "
-                        f"bogie centres {x[1]:.2f} m apart (believed {veh.bogie_centres_m:.2f} m)",
-              "axle_spacing_m": round(float(x[0]), 3), "bogie_centres_m": round(float(x[1]), 3)}
     # intervals: the curvature of sum(res^2) = -2 log L gives a few millimetres, far less than the
     # common scale that trades with the speed (see LAYOUT_MIN_SCALE: 707 fitted 1.958 m for 2.042,
     # 110 2.073 m for 1.961); the interval is the fitted value times 1 -+ LAYOUT_MIN_SCALE, widened
@@ -149,8 +146,36 @@ def fit_vehicle_layout(fitter, structure=None):
         sd = 1.96 * np.sqrt(np.maximum(np.diag(np.linalg.inv(sol.jac.T @ sol.jac))[:2], 0.0))
     except np.linalg.LinAlgError:
         sd = np.zeros(2)
-    intervals = {k: [round(float(x[i] * (1 - LAYOUT_MIN_SCALE) - sd[i]), 3),
-                     round(float(x[i] * (1 + LAYOUT_MIN_SCALE) + sd[i]), 3)]
-                 for i, k in enumerate(("axle_spacing_m", "bogie_centres_m"))}
+    params, intervals = _report(veh, x[0], x[1], sd)
     return Candidate("vehicle_layout", "vehicle_mismatch", params, model, obj, pred, 2, intervals=intervals,
                      structure="layout")
+
+
+def _report(believed, spacing: float, centres: float, sd):
+    """(parameters, intervals) of a fitted layout; sd (2,): the curvature's 95 % half-widths [m]."""
+    params = {"detail": f"axle layout: axles {spacing:.2f} m apart in a bogie (believed "
+                        f"{believed.axle_spacing_m:.2f} m), bogie centres {centres:.2f} m apart (believed "
+                        f"{believed.bogie_centres_m:.2f} m)",
+              "axle_spacing_m": round(float(spacing), 3), "bogie_centres_m": round(float(centres), 3)}
+    intervals = {k: [round(float(v * (1 - LAYOUT_MIN_SCALE) - sd[i]), 3),
+                     round(float(v * (1 + LAYOUT_MIN_SCALE) + sd[i]), 3)]
+                 for i, (k, v) in enumerate((("axle_spacing_m", spacing), ("bogie_centres_m", centres)))}
+    return params, intervals
+
+
+def as_refitted(cand, believed, final_model):
+    """The accepted layout finding with the final model's axle spacing and bogie centres.
+
+    Every realignment after the layout was accepted fits it again with the later effects in the
+    model (railedu.diagnose.refine.refit_layout); the finding then reports where that left it,
+    its intervals as wide as before (the same curvature, recentred)."""
+    v0, v = cand.model.scenario.vehicle, final_model.scenario.vehicle
+    old, new = (v0.axle_spacing_m, v0.bogie_centres_m), (v.axle_spacing_m, v.bogie_centres_m)
+    if old == new:
+        return cand
+    sd = [cand.intervals[k][1] - o * (1 + LAYOUT_MIN_SCALE)
+          for k, o in zip(("axle_spacing_m", "bogie_centres_m"), old)]
+    params, intervals = _report(believed, *new, sd)
+    moved = ", ".join(f"{k} {cand.parameters[k]} -> {params[k]}" for k in ("axle_spacing_m", "bogie_centres_m"))
+    return replace(cand, parameters=params, intervals=intervals,
+                   notes=tuple(cand.notes) + (f"refitted with the other findings in the model ({moved})",))

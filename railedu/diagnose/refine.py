@@ -28,27 +28,72 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
 from scipy.optimize import least_squares
 
 from railedu.diagnose.fit import Fitter, State
 from railedu.diagnose.hypotheses import weighted_residuals
 from railedu.diagnose.problem import predict_full, predict_qs
+from railedu.vehicle import RailVehicle
 
 REALIGN_ON_CONFIRM = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "vehicle_load", "sensor_gain")
 RESEARCH_ON_CONFIRM = ("unsupported_sleeper", "soft_spot")
+#: A load change scales every bump alike and leaves their timing and width, which are what place the
+#: axles: an accepted layout is not refitted with it.  (Refitted with it, the layout's own small misfit
+#: was credited to the load: calibration track 1109, axles 2.175 / 13.40 m and the believed load, took a
+#: load of 0.77 that then predicted the held-out deflection channel, gain 12.7 instead of -11.0.)
+LAYOUT_HELD_ON_CONFIRM = ("vehicle_load",)
 REFINE_STEPS = 3
 #: A refinement step that lowers -2 log L by less than this ends the refinement.
 REFINE_MIN_GAIN = 1.0
 
 
-def refine_kinematics(fitter, model):
-    """Least-squares (A, B) of the model on the fitter's surrogate, C kept."""
+def refine_kinematics(fitter, model, layout: bool = True):
+    """Least-squares (A, B) of the model on the fitter's surrogate, C kept; with them the axle layout
+    when the model's layout is not the believed one (``refit_layout``)."""
     A, B, C = model.kin
 
     def res(x):
         return weighted_residuals(fitter, fitter.surrogate(replace(model, kin=(x[0], x[1], C))))
     sol = least_squares(res, [A, B], x_scale=[0.01, 0.01 * abs(B)], diff_step=[1e-7, 1e-6], max_nfev=30)
-    return replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
+    model = replace(model, kin=(float(sol.x[0]), float(sol.x[1]), C))
+    return refit_layout(fitter, model) if layout and layout_changed(fitter.problem, model) else model
+
+
+def layout_changed(problem, model) -> bool:
+    """Does the model's vehicle have another axle layout than the believed one (an accepted
+    vehicle_layout finding)?"""
+    veh, believed = model.scenario.vehicle, problem.scenario.vehicle
+    return isinstance(veh, RailVehicle) and isinstance(believed, RailVehicle) and \
+        (veh.axle_spacing_m, veh.bogie_centres_m) != (believed.axle_spacing_m, believed.bogie_centres_m)
+
+
+def refit_layout(fitter, model):
+    """An accepted axle layout fitted again with the model's other effects present: axle spacing,
+    bogie centres and the train's position A on the surrogate at the model's speed where the passage
+    times measure the axle offsets model-free (railedu.diagnose.layout), and with the speed where
+    they cannot (as the layout itself was fitted).  A layout scaled by s trades with the speed scaled
+    by s: fitted from the waveforms with the speed free where the passages time the axles, the scale
+    was lost (benchmark 707 run towards -x: 1.74 / 12.43 m for 2.04 / 14.51 m)."""
+    from railedu.diagnose.layout import measured_layout
+    A, B, C = model.kin
+    veh = model.scenario.vehicle
+    free = 3 if measured_layout(fitter.problem, veh, C) else 4       # spacing, centres, A (, B)
+
+    def make(y):
+        v = replace(veh, axle_spacing_m=float(y[0]), bogie_centres_m=float(y[1]))
+        return replace(model, scenario=replace(model.scenario, vehicle=v),
+                       kin=(float(y[2]), float(y[3]) if free == 4 else B, C))
+
+    def res(y):
+        if y[1] <= (veh.axles_per_bogie - 1) * y[0] + 0.5:     # the bogies would overlap
+            return 1e3 * np.ones(sum(fitter.scorer.n_use.astype(int)))
+        return weighted_residuals(fitter, fitter.surrogate(make(y)))
+    sol = least_squares(res, [veh.axle_spacing_m, veh.bogie_centres_m, A, B][:free],
+                        x_scale=[0.05, 0.1, 0.01, 0.01 * abs(B)][:free], diff_step=[1e-4, 1e-4, 1e-7, 1e-6][:free],
+                        bounds=([1.0, 5.0, -np.inf, -np.inf][:free], [4.0, 25.0, np.inf, np.inf][:free]),
+                        max_nfev=40)
+    return make(sol.x)
 
 
 def state_of(problem, scorer, model, full=None) -> State:
@@ -57,15 +102,16 @@ def state_of(problem, scorer, model, full=None) -> State:
     return State(model, full, predict_qs(problem, model), scorer.objective(problem, full))
 
 
-def realign(problem, scorer, state):
+def realign(problem, scorer, state, layout: bool = True):
     """Refit the position and speed of the train (A, B; the acceleration kept) of a state, with
     one solver run; the realigned state if it lowers -2 log L, else the same one.
 
     Used on a candidate after each defect correction (``confirm``) and after every accepted
     change, so that the next round's candidates are not credited for re-alignment alone (a
-    speed change, say, that only moves the passage by a millisecond)."""
-    model = refine_kinematics(Fitter(problem, scorer, state), state.model)
-    if model.kin == state.model.kin:
+    speed change, say, that only moves the passage by a millisecond).  An accepted axle layout is
+    fitted again with them unless ``layout`` is False (``refit_layout``)."""
+    model = refine_kinematics(Fitter(problem, scorer, state), state.model, layout)
+    if model == state.model:
         return state
     new = state_of(problem, scorer, model)
     return new if new.obj < state.obj else state
@@ -83,8 +129,10 @@ def confirm(problem, scorer, hyp, cand, fitter):
         before = best.obj
         # the reference is the simulated candidate, but the hypothesis is fitted again on the model
         # it extends (the candidate's model would get the effect twice)
-        f2 = Fitter(problem, scorer, State(replace(base, kin=best.model.kin), best.prediction,
-                                           predict_qs(problem, best.model), best.obj))
+        ref = replace(base, kin=best.model.kin)
+        if moves and hyp.key not in LAYOUT_HELD_ON_CONFIRM:    # with the layout realigned (``refit_layout``)
+            ref = replace(ref, scenario=replace(ref.scenario, vehicle=best.model.scenario.vehicle))
+        f2 = Fitter(problem, scorer, State(ref, best.prediction, predict_qs(problem, best.model), best.obj))
         again = hyp.fit(f2, structure=None if hyp.key in RESEARCH_ON_CONFIRM else cand.structure)
         if again is not None:
             full2 = f2.full(again.model)
@@ -94,9 +142,9 @@ def confirm(problem, scorer, hyp, cand, fitter):
                 best = second
         if moves:
             st = realign(problem, scorer, State(best.model, best.prediction, predict_qs(problem, best.model),
-                                                best.obj))
+                                                best.obj), layout=hyp.key not in LAYOUT_HELD_ON_CONFIRM)
             fitter.n_full += 1
-            if st.model.kin != best.model.kin:
+            if st.model != best.model:
                 best = replace(best, model=st.model, prediction=st.full, obj=st.obj)
         if before - best.obj <= REFINE_MIN_GAIN:
             break
