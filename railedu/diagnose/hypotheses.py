@@ -212,7 +212,9 @@ def fit_vehicle_load(fitter, structure=None):
     w0 = float(np.mean(vehicle_model(veh).static_wheel_load_N))
 
     def make(lf):
-        return replace(st.model, scenario=replace(st.model.scenario, vehicle=scaled_vehicle(veh, float(np.exp(lf)))))
+        sc = st.model.scenario
+        return replace(st.model, scenario=replace(sc, vehicle=scaled_vehicle(veh, float(np.exp(lf))),
+                                                  track=scaled_gaps(sc.track, float(np.exp(lf)))))
     lo, hi = np.log(min_load_factor(veh)), np.log(2.0)
     f = lambda lf: fitter.sur_obj(make(lf))  # noqa: E731
     x, fx = minimise_1d(f, lo, hi, 0.005)
@@ -222,9 +224,26 @@ def fit_vehicle_load(fitter, structure=None):
     w1 = float(np.mean(vehicle_model(model.scenario.vehicle).static_wheel_load_N))
     params = {"detail": f"axle load {w1 / w0:.2f} times the believed one ({w1 / 1e3:.1f} kN per wheel on the "
                         f"modelled rail, believed {w0 / 1e3:.1f} kN)", "load_factor": round(w1 / w0, 4)}
+    scaled = [f"the closing gap under sleeper {d.sleeper} scaled with it, {d0.gap_mm:.3f} -> {d.gap_mm:.3f} mm"
+              for d0, d in zip(st.model.scenario.track.defects, model.scenario.track.defects) if d0 != d]
     return Candidate("vehicle_load", "vehicle_mismatch", params, model, fx, pred, 1,
                      intervals={"load_factor": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
-                     structure="load")
+                     notes=tuple(scaled), structure="load")
+
+
+def scaled_gaps(track, factor: float):
+    """The track with every closing gap under an unsupported sleeper times ``factor``.
+
+    Quasi-statically the rail's deflection u is homogeneous of degree one in the wheel loads P and
+    the gaps g together, u(s P, s g) = s u(P, g): a gap fitted under the believed load is the true
+    gap over the load factor (benchmark 703: a gap of 0.336 mm under a wagon 0.70 times as heavy was
+    fitted as 0.43-0.47 mm under the believed one).  A load change therefore takes the gaps with it;
+    a sleeper that never closes its gap (gap None) stays so."""
+    if factor == 1.0 or not any(d.kind == "unsupported_sleeper" and d.gap_mm is not None for d in track.defects):
+        return track
+    return replace(track, defects=tuple(replace(d, gap_mm=d.gap_mm * factor)
+                                        if d.kind == "unsupported_sleeper" and d.gap_mm is not None else d
+                                        for d in track.defects))
 
 
 # --------------------------------------------------------------------------- supports
@@ -283,6 +302,23 @@ def fit_unsupported(fitter, structure=None):
     params = {"sleeper": int(k), "gap_mm": None if gap is None else round(gap, 3)}
     return Candidate("unsupported_sleeper", "unsupported_sleeper", params, model, fitter.objective(pred), pred,
                      2, intervals=intervals, notes=tuple(notes), structure=k)
+
+
+def with_final_gap(cand, final_model):
+    """An accepted closing-gap finding with the gap that the final model holds under its sleeper:
+    a load change found later scales the gaps with it (``scaled_gaps``), the interval alike."""
+    g0 = cand.parameters.get("gap_mm")
+    g = next((d.gap_mm for d in final_model.scenario.track.defects
+              if d.kind == "unsupported_sleeper" and d.sleeper == cand.parameters.get("sleeper")), None)
+    if cand.key != "unsupported_sleeper" or g0 is None or g is None or round(g, 3) == g0:
+        return cand
+    ratio = g / g0
+    intervals = dict(cand.intervals)
+    if "gap_mm" in intervals:
+        intervals["gap_mm"] = [None if v is None else round(v * ratio, 3) for v in intervals["gap_mm"]]
+    return replace(cand, parameters={**cand.parameters, "gap_mm": round(g, 3)}, intervals=intervals,
+                   notes=tuple(cand.notes) + (f"the gap scaled with the axle load found with it, {g0:.3f} -> "
+                                              f"{g:.3f} mm",))
 
 
 def fit_soft_spot(fitter, structure=None):

@@ -19,8 +19,12 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from railedu.diagnose.fit import State
+from railedu.diagnose.hypotheses import scaled_gaps
 from railedu.diagnose.problem import predict_full, predict_qs
+from railedu.vehicle import vehicle_model
 
 REFIT = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "wheel_flat", "rail_corrugation", "vehicle_load",
          "sensor_gain")
@@ -34,11 +38,13 @@ def without(model, before, with_effect):
     None when the change cannot be separated (the vehicle was replaced again by a later effect)."""
     out = model
     tb, tw = before.scenario.track, with_effect.scenario.track
-    added = [d for d in tw.defects if d not in tb.defects]
+    # a defect is known by what and where it is: a load change scales the closing gaps
+    # (railedu.diagnose.hypotheses.scaled_gaps), which adds no defect
+    added = {_place(d) for d in tw.defects} - {_place(d) for d in tb.defects}
     if added:
         tr = out.scenario.track
         out = replace(out, scenario=replace(out.scenario, track=replace(
-            tr, defects=tuple(d for d in tr.defects if d not in added))))
+            tr, defects=tuple(d for d in tr.defects if _place(d) not in added))))
     flats = [f for f in with_effect.flats if f not in before.flats]
     if flats:
         out = replace(out, flats=tuple(f for f in out.flats if f not in flats))
@@ -49,8 +55,18 @@ def without(model, before, with_effect):
     if with_effect.scenario.vehicle != before.scenario.vehicle:
         if model.scenario.vehicle != with_effect.scenario.vehicle:
             return None
-        out = replace(out, scenario=replace(out.scenario, vehicle=before.scenario.vehicle))
+        ratio = _mean_wheel_load(before.scenario.vehicle) / _mean_wheel_load(with_effect.scenario.vehicle)
+        out = replace(out, scenario=replace(out.scenario, vehicle=before.scenario.vehicle,
+                                            track=scaled_gaps(out.scenario.track, ratio)))
     return out if out != model else None
+
+
+def _place(defect):
+    return replace(defect, gap_mm=None)
+
+
+def _mean_wheel_load(vehicle) -> float:
+    return float(np.mean(vehicle_model(vehicle).static_wheel_load_N))
 
 
 def _refit_one(problem, scorer, state, item, fitter_for, confirm):
