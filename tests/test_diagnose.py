@@ -105,6 +105,27 @@ def test_a_speed_change_over_a_soft_spot_keeps_the_rate_the_passage_times_give()
                                                                       rel=0.3)
 
 
+def test_a_corrugation_whose_line_sits_off_its_frequency_is_fitted_at_its_wavelength():
+    """Fresh pair 1706 (no benchmark case): a soft spot 0.204 over sleepers 25-28 and a corrugation of
+    0.1727 m, 0.0578 mm.  The residual's strongest line sits at 206.3 Hz for a corrugation at
+    199.1 Hz (a sleeper accelerometer's passage envelope has no mean, so its spectrum peaks off the
+    line); searched within 1.5 % of that line the wavelength was 0.1664 m at half the amplitude, and
+    within 6 % (dynamic.WAVELENGTH_REACH) it is found.  Tolerances: the wavelength 1 % (the grid's
+    last step is 0.25 %; measured 0.1723 m), the amplitude and the spot the targets (30 %, +-1 sleeper;
+    measured 0.0532 mm, 25-28 at 0.26, the stretch's own support scatter making it stiffer)."""
+    case = generate(1706, ("soft_spot", "rail_corrugation"))
+    truth = {e["effect"]: e["parameters"] for e in case.truth["effects"]}
+    rep = diagnose(case.recording, case.scenario)
+    assert sorted(rep.effects) == ["rail_corrugation", "soft_spot"]
+    found = {f.effect: f.parameters for f in rep.findings}
+    corr, spot = found["rail_corrugation"], found["soft_spot"]
+    assert corr["wavelength_m"] == pytest.approx(truth["rail_corrugation"]["wavelength_m"], rel=0.01)
+    assert corr["amplitude_mm"] == pytest.approx(truth["rail_corrugation"]["amplitude_mm"], rel=0.3)
+    assert abs(spot["from_sleeper"] - truth["soft_spot"]["from_sleeper"]) <= 1
+    assert abs(spot["to_sleeper"] - truth["soft_spot"]["to_sleeper"]) <= 1
+    assert spot["stiffness_factor"] == pytest.approx(truth["soft_spot"]["stiffness_factor"], rel=0.3)
+
+
 @pytest.mark.parametrize("seed, effect", [(1802, "unsupported_sleeper"), (1801, "wheel_flat")])
 def test_a_train_running_towards_minus_x_is_diagnosed_alike(seed, effect):
     """Generated recordings of a train coming from the far end (direction -x): the hanging sleeper

@@ -51,6 +51,15 @@ LINE_RATIO = 100.0
 LINE_MIN_HZ = 50.0
 HARMONIC_BAND = 0.08
 PROBE_AMPLITUDE_MM = 0.03
+#: The wavelength is searched on a grid of lam0 (1 + s) for s in WAVELENGTH_REACH (lam0 from the
+#: residual's strongest line), then halved steps around the best.  A line seen through a sensor's
+#: passage envelope is that envelope's spectrum shifted to the line, and the spectrum of an
+#: envelope without mean (an accelerometer's, a residual's) peaks off zero: the strongest line of
+#: fresh pair 1706 sat at 206.3 Hz for a corrugation at 199.1 Hz (3.6 %), and the former grid of
+#: lam0 (1 +- 1.5 %) fitted 0.1664 m at half the amplitude for 0.1727 m.  The fit's evidence varies
+#: by hundreds within 1 % of wavelength (a passage holds some 100 periods), so the grid is fine.
+WAVELENGTH_REACH = tuple(np.round(np.arange(-0.06, 0.0601, 0.01), 3))
+WAVELENGTH_HALVINGS = (0.005, 0.0025)
 #: A periodic irregularity below 10 um is of the order of the normal roughness of a rail head in
 #: service: fitted smaller, it is not reported as corrugation.
 CORRUGATION_MIN_AMPLITUDE_MM = 0.01
@@ -248,8 +257,13 @@ def fit_corrugation(fitter, structure=None):
         change = sol.x[0] * rs + sol.x[1] * rc
         return fitter.objective(base + change), a, b, change
     trials = {}
-    for lam in (lam0 * 0.985, lam0, lam0 * 1.015):
-        trials[lam] = solve(lam)
+    # searched on the grid (see WAVELENGTH_REACH); a refit with the wavelength held looks only next to it
+    for s_ in WAVELENGTH_REACH if structure is None else (0.0,):
+        trials[lam0 * (1 + s_)] = solve(lam0 * (1 + s_))
+    for h in WAVELENGTH_HALVINGS:
+        best = min(trials, key=lambda k: trials[k][0])
+        for lam in (best * (1 - h), best * (1 + h)):
+            trials[lam] = solve(lam)
     lam = min(trials, key=lambda k: trials[k][0])
     obj, a, b, change = trials[lam]
     # the amplitude's interval: the fitted pattern scaled (the response is linear in a small amplitude)
@@ -261,7 +275,8 @@ def fit_corrugation(fitter, structure=None):
     amp = float(np.hypot(a, b))
     params = {"wavelength_m": round(float(lam), 4), "amplitude_mm": round(amp, 4)}
     return Candidate("rail_corrugation", "rail_corrugation", params, model, fitter.objective(pred), pred, 3,
-                     intervals={"wavelength_m": [round(lam0 * 0.985, 4), round(lam0 * 1.015, 4)],
+                     intervals={"wavelength_m": [round(lam * (1 - WAVELENGTH_HALVINGS[-1]), 4),
+                                                 round(lam * (1 + WAVELENGTH_HALVINGS[-1]), 4)],
                                 "amplitude_mm": [round(s_lo * amp, 4), round(s_hi * amp, 4)]},
                      notes=(f"a line at {f0:.0f} Hz in the residual, {ratio:.0f} times the median level; "
                             f"at {p.kin.B * 3.6:.0f} km/h that is a wavelength of {lam:.3f} m",),

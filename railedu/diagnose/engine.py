@@ -59,6 +59,15 @@ SCREEN_MARGIN = 25.0
 #: as stiff after a corrugation, Delta BIC 14 on the surrogate and 143 with the solver), so a pad
 #: candidate is then always simulated.
 SCREENED_OUT_BY_DYNAMICS = ("pad_stiffness",)
+#: Judged after every other candidate of the same round.  A corrugation's wavelength is searched
+#: within 6 % (railedu.diagnose.dynamic) and a passage holds some 100 of its periods, so the train's
+#: speed must be right to a fraction of a per cent, and an unmodelled support defect biases the
+#: speed fitted to the waveforms: on 706 (a soft spot and a corrugation) it put the best wavelength
+#: 1.6 % off (0.1727 m for 0.1755 m), the corrugation was accepted first, and the soft spot, whose
+#: realignment then dephased that corrugation, lost (Delta BIC 25 for 149).  A wheel flat strikes a
+#: few times at points of its own and is judged in order of evidence (judged after the supports,
+#: fresh pair 1718's unmodelled flat made a heavier wagon pay, a spurious finding).
+JUDGED_LAST = ("rail_corrugation",)
 #: A soft spot over at most this many sleepers is as narrow as one unsupported sleeper's basin.
 NARROW_SPAN = 2
 
@@ -262,6 +271,9 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
             dynamic = bool(state.model.flats) or state.model.corrugation is not None
             eligible = [t for t in cands if t[2] > _threshold(t[0].key, threshold, round_) - SCREEN_MARGIN
                         or (dynamic and t[0].key in SCREENED_OUT_BY_DYNAMICS)]
+            # a corrugation's fit is only as good as the train's timing (see JUDGED_LAST)
+            eligible = [t for t in eligible if t[0].key not in JUDGED_LAST] + \
+                [t for t in eligible if t[0].key in JUDGED_LAST]
             for hyp, c, dbic in eligible[:MAX_JUDGED]:
                 f = _fitter_for(hyp, fitters)
                 judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log)
