@@ -11,6 +11,7 @@ recording and the believed scenario; the answer key is compared afterwards.
     python benchmarks/diagnose_benchmark.py --calibrate 30   # null Delta BIC for the threshold
     python benchmarks/diagnose_benchmark.py --calibrate-later 20   # Delta BIC of false later-round candidates
     python benchmarks/diagnose_benchmark.py --direction=-x  # the same cases, trains from the far end
+    python benchmarks/diagnose_benchmark.py --fresh-pairs 27  # pairs on seeds no rule was set on
 
 Rates carry 95 % Wilson intervals; medians a bootstrap 95 % interval (seeded).
 """
@@ -46,6 +47,8 @@ NULL_SEEDS = tuple(range(500, 520))
 CALIBRATION_SEEDS = tuple(range(900, 1000))
 #: Single-effect tracks for the later rounds' null distribution (not benchmark cases either).
 LATER_CALIBRATION_SEEDS = tuple(range(1100, 1200))
+#: Pairs of effects on fresh seeds: seed 1700 + i holds PAIRS[i % len(PAIRS)] (not benchmark cases).
+FRESH_PAIR_SEEDS = tuple(range(1700, 1800))
 LOCAL = ("unsupported_sleeper", "soft_spot")
 
 
@@ -286,6 +289,8 @@ def main(argv=None):
     ap.add_argument("--calibrate", type=int, default=0, help="run N null cases at threshold 0, print Delta BIC")
     ap.add_argument("--calibrate-later", type=int, default=0,
                     help="run N single-effect cases, print the Delta BIC of false later-round candidates")
+    ap.add_argument("--fresh-pairs", type=int, default=0,
+                    help="run N pairs of effects on fresh seeds (the table's pairs in turn) instead of the table")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--direction", default="+x", choices=("+x", "-x"),
                     help="the trains' direction (-x: the same cases, coming from the far end)")
@@ -296,6 +301,10 @@ def main(argv=None):
         jobs, fn = list(CALIBRATION_SEEDS[:args.calibrate]), run_null_statistic
     elif args.calibrate_later:
         jobs, fn = list(LATER_CALIBRATION_SEEDS[:args.calibrate_later]), run_later_statistic
+    elif args.fresh_pairs:
+        jobs = [(s, PAIRS[i % len(PAIRS)], None, 3, args.direction)
+                for i, s in enumerate(FRESH_PAIR_SEEDS[:args.fresh_pairs])]
+        fn = run_case
     else:
         jobs, fn = [(s, e, None, 3, args.direction) for s, e in cases(args.quick)], run_case
     t0 = time.perf_counter()
