@@ -10,7 +10,8 @@ Its best candidate is then simulated with railedu.solver and refined:
 2. **Realign** (for the keys in ``REALIGN_ON_CONFIRM``): the train's position and speed (A, B
    of x(t) = A + B t + C t^2 / 2, the acceleration C kept) are refitted with the effect in the
    model.  The believed model's timing was fitted without the effect, and a changed basin moves
-   and widens the bumps, so an effect fitted at that timing is biased.
+   and widens the bumps, so an effect fitted at that timing is biased.  An accepted axle layout is
+   fitted again with them (``refit_layout``; not for a load, ``LAYOUT_HELD_ON_CONFIRM``).
 3. Steps 1-2 are repeated while -2 log L falls by more than ``REFINE_MIN_GAIN``, at most
    ``REFINE_STEPS`` times (depth and timing are coupled for a deep basin).
 
