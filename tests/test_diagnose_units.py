@@ -508,6 +508,29 @@ def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
     assert not rep.cannot_tell_apart and not rep.level_named
 
 
+def test_pads_stiffer_than_the_search_reaches_are_reported_as_a_bound():
+    """Pads 12 times as stiff as believed, beyond the pad search's bound of 6: the rail and the
+    sleeper deflection under one sleeper show that the pads hardly compress, and no factor up to 6
+    explains more.  The fit stops at the bound and says "at least", its interval open above (as a
+    gap that the axles never close has only a lower bound).  Tolerance: 1 % (the bound itself)."""
+    from dataclasses import replace
+    from railedu.diagnose import engine, hypotheses as H
+    from railedu.diagnose.problem import build_problem
+    from railedu.scenario import Sensor
+    from railedu.track import Defect
+    stiff = replace(presets.zakeri2020_track(), defects=(Defect("pad_stiffness", sleeper=None, factor=12.0),))
+    sensors_ = (Sensor("rail_deflection_mm", 17.4), Sensor("sleeper_deflection_mm", 17.4),
+                Sensor("rail_deflection_mm", 18.6))
+    rec, believed = _recording_of(stiff, sensors_=sensors_)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    from railedu.diagnose.fit import Fitter
+    cand = H.fit_pad(Fitter(problem, scorer, state))
+    assert cand.parameters["factor"] == pytest.approx(6.0, rel=0.01)
+    assert cand.intervals["factor"][1] is None and cand.intervals["factor"][0] < 6.0
+    assert any("at least" in n for n in cand.notes)
+
+
 def test_a_different_axle_layout_is_found_and_its_interval_holds_the_truth():
     """A wagon with 2.2 m axle spacing and 12.0 m bogie centres passes sensors that believe the
     preset wagon: the layout is found, and its interval (the fitted value times 1 -+ 9 %, the scale

@@ -204,6 +204,8 @@ def fit_speed_change(fitter, structure=None):
 #: A global pad factor within exp(+-0.2) = 0.82-1.22 is inside the pads' normal scatter (+-25 %
 #: sleeper to sleeper, global prior 15 %): not a finding.
 PAD_MIN_LOG_CHANGE = 0.2
+#: A pad factor fitted within exp(+-0.01) of the search's bounds (0.15-6) is a bound, not a value.
+PAD_AT_BOUND_LOG = 0.01
 
 
 def fit_vehicle_load(fitter, structure=None):
@@ -360,6 +362,11 @@ def fit_pad(fitter, structure=None):
     a, b = interval_1d(f, x, fx, lo, hi)
     model = make(x)
     pred = fitter.surrogate(model)
+    interval, notes = [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)], ()
+    if min(x - lo, hi - x) < PAD_AT_BOUND_LOG:      # the data say only "at least" / "at most"
+        side = "at least" if hi - x < PAD_AT_BOUND_LOG else "at most"
+        interval[1 if side == "at least" else 0] = None
+        notes = (f"at the bound of the search ({np.exp(lo):.2f}-{np.exp(hi):.0f}): the pads are {side} "
+                 f"{np.exp(x):.2f} times as stiff as believed (only a bound can be given)",)
     return Candidate("pad_stiffness", "pad_stiffness", {"factor": round(float(np.exp(x)), 3)}, model, fx, pred, 1,
-                     intervals={"factor": [round(float(np.exp(a)), 3), round(float(np.exp(b)), 3)]},
-                     structure="all")
+                     intervals={"factor": interval}, notes=notes, structure="all")
