@@ -515,6 +515,7 @@ def test_pads_stiffer_than_the_search_reaches_are_reported_as_a_bound():
     gap that the axles never close has only a lower bound).  Tolerance: 1 % (the bound itself)."""
     from dataclasses import replace
     from railedu.diagnose import engine, hypotheses as H
+    from railedu.diagnose.fit import Fitter
     from railedu.diagnose.problem import build_problem
     from railedu.scenario import Sensor
     from railedu.track import Defect
@@ -524,7 +525,6 @@ def test_pads_stiffer_than_the_search_reaches_are_reported_as_a_bound():
     rec, believed = _recording_of(stiff, sensors_=sensors_)
     problem = build_problem(rec, believed)
     scorer, state = engine.baseline(problem)
-    from railedu.diagnose.fit import Fitter
     cand = H.fit_pad(Fitter(problem, scorer, state))
     assert cand.parameters["factor"] == pytest.approx(6.0, rel=0.01)
     assert cand.intervals["factor"][1] is None and cand.intervals["factor"][0] < 6.0

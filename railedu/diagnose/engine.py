@@ -272,8 +272,7 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
             eligible = [t for t in cands if t[2] > _threshold(t[0].key, threshold, round_) - SCREEN_MARGIN
                         or (dynamic and t[0].key in SCREENED_OUT_BY_DYNAMICS)]
             # a corrugation's fit is only as good as the train's timing (see JUDGED_LAST)
-            eligible = [t for t in eligible if t[0].key not in JUDGED_LAST] + \
-                [t for t in eligible if t[0].key in JUDGED_LAST]
+            eligible.sort(key=lambda t: t[0].key in JUDGED_LAST)      # stable: the order kept otherwise
             for hyp, c, dbic in eligible[:MAX_JUDGED]:
                 f = _fitter_for(hyp, fitters)
                 judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log)

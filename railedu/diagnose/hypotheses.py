@@ -94,6 +94,11 @@ def scaled_vehicle(vehicle, factor: float):
     return vehicle
 
 
+def mean_wheel_load_N(vehicle) -> float:
+    """The mean static wheel load of a vehicle [N]."""
+    return float(np.mean(vehicle_model(vehicle).static_wheel_load_N))
+
+
 def min_load_factor(vehicle) -> float:
     if isinstance(vehicle, RailVehicle):
         n_w = 2 * vehicle.axles_per_bogie
@@ -211,7 +216,7 @@ PAD_AT_BOUND_LOG = 0.01
 def fit_vehicle_load(fitter, structure=None):
     st = fitter.state
     veh = st.model.scenario.vehicle
-    w0 = float(np.mean(vehicle_model(veh).static_wheel_load_N))
+    w0 = mean_wheel_load_N(veh)
 
     def make(lf):
         sc = st.model.scenario
@@ -223,7 +228,7 @@ def fit_vehicle_load(fitter, structure=None):
     model = make(x)
     pred = fitter.surrogate(model)
     a, b = interval_1d(f, x, fx, lo, hi)
-    w1 = float(np.mean(vehicle_model(model.scenario.vehicle).static_wheel_load_N))
+    w1 = mean_wheel_load_N(model.scenario.vehicle)
     params = {"detail": f"axle load {w1 / w0:.2f} times the believed one ({w1 / 1e3:.1f} kN per wheel on the "
                         f"modelled rail, believed {w0 / 1e3:.1f} kN)", "load_factor": round(w1 / w0, 4)}
     scaled = [f"the closing gap under sleeper {d.sleeper} scaled with it, {d0.gap_mm:.3f} -> {d.gap_mm:.3f} mm"

@@ -19,12 +19,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
-
 from railedu.diagnose.fit import State
-from railedu.diagnose.hypotheses import scaled_gaps
+from railedu.diagnose.hypotheses import mean_wheel_load_N, scaled_gaps
 from railedu.diagnose.problem import predict_full, predict_qs
-from railedu.vehicle import vehicle_model
 
 REFIT = ("unsupported_sleeper", "soft_spot", "pad_stiffness", "wheel_flat", "rail_corrugation", "vehicle_load",
          "sensor_gain")
@@ -55,7 +52,7 @@ def without(model, before, with_effect):
     if with_effect.scenario.vehicle != before.scenario.vehicle:
         if model.scenario.vehicle != with_effect.scenario.vehicle:
             return None
-        ratio = _mean_wheel_load(before.scenario.vehicle) / _mean_wheel_load(with_effect.scenario.vehicle)
+        ratio = mean_wheel_load_N(before.scenario.vehicle) / mean_wheel_load_N(with_effect.scenario.vehicle)
         out = replace(out, scenario=replace(out.scenario, vehicle=before.scenario.vehicle,
                                             track=scaled_gaps(out.scenario.track, ratio)))
     return out if out != model else None
@@ -63,10 +60,6 @@ def without(model, before, with_effect):
 
 def _place(defect):
     return replace(defect, gap_mm=None)
-
-
-def _mean_wheel_load(vehicle) -> float:
-    return float(np.mean(vehicle_model(vehicle).static_wheel_load_N))
 
 
 def _refit_one(problem, scorer, state, item, fitter_for, confirm):
