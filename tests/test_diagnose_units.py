@@ -388,6 +388,36 @@ def test_a_ballast_gap_that_closes_is_found_where_it_is(sleeper, gap_mm):
     assert c.parameters["gap_mm"] == pytest.approx(gap_mm, rel=0.05)
 
 
+def test_a_closing_gap_is_searched_with_the_solver():
+    """A gap of 0.2 mm under sleeper 27, 1.8 and 3.0 m from the two rail sensors: started from a gap
+    1.5 times too wide (what the quasi-static surrogate gave on calibration track 1101), the
+    solver's own search (refine.polish_gap) comes back to the true gap, its interval holds it, and
+    -2 log L falls.  Recorded with the solver the diagnosis uses, noise 3 um: the gap to 3 %."""
+    from dataclasses import replace
+    from railedu.diagnose import engine, hypotheses as H
+    from railedu.diagnose.fit import Fitter
+    from railedu.diagnose.problem import build_problem
+    from railedu.diagnose.refine import polish_gap
+    from railedu.track import Defect
+    gap_mm = 0.2
+    true = replace(presets.zakeri2020_track(), defects=(Defect("unsupported_sleeper", sleeper=27, gap_mm=gap_mm),))
+    rec, believed = _recording_of(true)
+    problem = build_problem(rec, believed)
+    scorer, state = engine.baseline(problem)
+    fitter = Fitter(problem, scorer, state)
+    c = H.fit_unsupported(fitter, structure=27)
+    wide = H.with_gap(c.model, 27, 1.5 * gap_mm)
+    full = fitter.full(wide)
+    start = replace(c, model=wide, prediction=full, obj=scorer.objective(problem, full),
+                    parameters={**c.parameters, "gap_mm": 1.5 * gap_mm}, confirmed=True)
+    out = polish_gap(problem, scorer, start, fitter)
+    assert out.parameters["gap_mm"] == pytest.approx(gap_mm, rel=0.03)
+    lo, hi = out.intervals["gap_mm"]
+    assert lo < gap_mm < hi
+    assert out.obj < start.obj
+    assert [d.gap_mm for d in out.model.scenario.track.defects] == [pytest.approx(gap_mm, rel=0.03)]
+
+
 def test_a_wheel_flat_is_fitted_where_it_strikes_and_as_deep_as_it_is():
     """A 1 mm flat on wheel 3 centred on the rail at x = 17.30 m, next to the sensors.  The
     burst's peak sits a centimetre or more from the impact, and an impact placed off is fitted

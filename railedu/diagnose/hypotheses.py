@@ -273,7 +273,6 @@ def fit_unsupported(fitter, structure=None):
     coarse = sorted((min([o] + [fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,
                                                                              gap_mm=g))) for g in COARSE_GAPS_MM]), k)
                     for o, k in never)
-    from railedu.diagnose import quasistatic
     for obj_k, k in coarse[:3]:
         f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
                                                                    gap_mm=float(np.exp(lg)))))
@@ -283,11 +282,7 @@ def fit_unsupported(fitter, structure=None):
     obj, k, gap = best
     notes, intervals = [], {}
     if gap is not None:
-        m = with_defect(st.model, Defect("unsupported_sleeper", sleeper=k, gap_mm=gap))
-        il = quasistatic.influence_lines(m.scenario.track, p.quantities, p.x_m)
-        vm = vehicle_model(m.scenario.vehicle)
-        travel = quasistatic.sleeper_travel_m(il, wheel_positions(p, m.kin, vm.axle_offsets_m),
-                                              vm.static_wheel_load_N).max() * 1e3
+        travel = closing_travel_mm(p, with_defect(st.model, Defect("unsupported_sleeper", sleeper=k, gap_mm=gap)))
         f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
                                                                    gap_mm=float(np.exp(lg)))))
         a, b = interval_1d(f, np.log(gap), obj, np.log(0.02), np.log(3.0))
@@ -309,6 +304,24 @@ def fit_unsupported(fitter, structure=None):
     params = {"sleeper": int(k), "gap_mm": None if gap is None else round(gap, 3)}
     return Candidate("unsupported_sleeper", "unsupported_sleeper", params, model, fitter.objective(pred), pred,
                      2, intervals=intervals, notes=tuple(notes), structure=k)
+
+
+def closing_travel_mm(problem, model) -> float:
+    """The largest travel [mm] of the model's gapped sleeper towards its ballast, quasi-statically,
+    as if the gap never closed: a gap at least this wide is never closed by the axles."""
+    from railedu.diagnose import quasistatic
+    il = quasistatic.influence_lines(model.scenario.track, problem.quantities, problem.x_m)
+    vm = vehicle_model(model.scenario.vehicle)
+    return float(quasistatic.sleeper_travel_m(il, wheel_positions(problem, model.kin, vm.axle_offsets_m),
+                                              vm.static_wheel_load_N).max() * 1e3)
+
+
+def with_gap(model, sleeper: int, gap_mm):
+    """The model with the gap under ``sleeper``'s unsupported-sleeper defect set to ``gap_mm``."""
+    tr = model.scenario.track
+    defects = tuple(replace(d, gap_mm=gap_mm) if d.kind == "unsupported_sleeper" and d.sleeper == sleeper else d
+                    for d in tr.defects)
+    return replace(model, scenario=replace(model.scenario, track=replace(tr, defects=defects)))
 
 
 def with_final_gap(cand, final_model):

@@ -12,6 +12,8 @@ Its best candidate is then simulated with railedu.solver and refined:
    model.  The believed model's timing was fitted without the effect, and a changed basin moves
    and widens the bumps, so an effect fitted at that timing is biased.  An accepted axle layout is
    fitted again with them (``refit_layout``; not for a load, ``LAYOUT_HELD_ON_CONFIRM``).
+   A gap that closes under the axles is searched with the solver itself before the first
+   realignment (``polish_gap``).
 3. Steps 1-2 are repeated while -2 log L falls by more than ``REFINE_MIN_GAIN``, at most
    ``REFINE_STEPS`` times (depth and timing are coupled for a deep basin).
 
@@ -32,8 +34,8 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from railedu.diagnose.fit import Fitter, State
-from railedu.diagnose.hypotheses import weighted_residuals
+from railedu.diagnose.fit import Fitter, State, interval_1d, minimise_1d
+from railedu.diagnose.hypotheses import closing_travel_mm, weighted_residuals, with_gap
 from railedu.diagnose.problem import predict_full, predict_qs
 from railedu.vehicle import RailVehicle
 
@@ -44,6 +46,11 @@ RESEARCH_ON_CONFIRM = ("unsupported_sleeper", "soft_spot")
 #: was credited to the load: calibration track 1109, axles 2.175 / 13.40 m and the believed load, took a
 #: load of 0.77 that then predicted the held-out deflection channel, gain 12.7 instead of -11.0.)
 LAYOUT_HELD_ON_CONFIRM = ("vehicle_load",)
+#: A closing gap is searched with the solver within this factor of the surrogate's, to
+#: GAP_POLISH_XTOL in log gap (about 12 solver runs), its interval to GAP_INTERVAL_XTOL.
+GAP_POLISH_RANGE = 3.0
+GAP_POLISH_XTOL = 0.02
+GAP_INTERVAL_XTOL = 0.05
 REFINE_STEPS = 3
 #: A refinement step that lowers -2 log L by less than this ends the refinement.
 REFINE_MIN_GAIN = 1.0
@@ -118,6 +125,42 @@ def realign(problem, scorer, state, layout: bool = True):
     return new if new.obj < state.obj else state
 
 
+def polish_gap(problem, scorer, cand, fitter):
+    """A candidate's closing gap searched with the solver, its sleeper and the timing kept; the
+    candidate itself when it has no closing gap or the search finds nothing better.
+
+    How a gap closes (which axles close it, how hard the sleeper is struck) is what the
+    quasi-static surrogate sees least well, and the anchored surrogate of ``confirm`` keeps its
+    slope: on calibration track 1101 (a gap of 0.213 mm under sleeper 25, the two rail sensors
+    1.5 and 2.1 m away) the surrogate's best gap was 0.317 mm, which the solver scores -5.4, and
+    0.2 mm +24.  The search is bounded above by the sleeper's travel (a wider gap never closes)
+    and the interval is taken on the solver's -2 log L as well."""
+    g0 = cand.parameters.get("gap_mm") if cand.key == "unsupported_sleeper" else None
+    if g0 is None:
+        return cand
+    k = cand.structure
+    lo = np.log(g0 / GAP_POLISH_RANGE)
+    hi = max(np.log(min(g0 * GAP_POLISH_RANGE, 0.97 * closing_travel_mm(problem, cand.model))),
+             np.log(g0))
+    runs = {}
+
+    def obj(lg):
+        if lg not in runs:
+            full = fitter.full(with_gap(cand.model, k, float(np.exp(lg))))
+            runs[lg] = (scorer.objective(problem, full), full)
+        return runs[lg][0]
+    runs[np.log(g0)] = (cand.obj, cand.prediction)
+    lg, f = minimise_1d(obj, lo, hi, GAP_POLISH_XTOL)
+    if f >= cand.obj:
+        return cand
+    a, b = interval_1d(obj, lg, f, lo, hi, xtol=GAP_INTERVAL_XTOL)
+    gap = float(np.exp(lg))
+    interval = [round(float(np.exp(a)), 3) if a > lo else None, round(float(np.exp(b)), 3) if b < hi else None]
+    return replace(cand, model=with_gap(cand.model, k, gap), prediction=runs[lg][1], obj=f,
+                   parameters={**cand.parameters, "gap_mm": round(gap, 3)},
+                   intervals={**cand.intervals, "gap_mm": interval})
+
+
 def confirm(problem, scorer, hyp, cand, fitter):
     """A surrogate candidate simulated with the solver and refined (see the module docstring)."""
     if cand.confirmed:
@@ -126,7 +169,7 @@ def confirm(problem, scorer, hyp, cand, fitter):
     best = replace(cand, prediction=full, obj=scorer.objective(problem, full), confirmed=True)
     base = fitter.state.model
     moves = hyp.key in REALIGN_ON_CONFIRM
-    for _ in range(REFINE_STEPS if moves else 1):
+    for step in range(REFINE_STEPS if moves else 1):
         before = best.obj
         # the reference is the simulated candidate, but the hypothesis is fitted again on the model
         # it extends (the candidate's model would get the effect twice)
@@ -141,6 +184,8 @@ def confirm(problem, scorer, hyp, cand, fitter):
             second = replace(again, prediction=full2, obj=scorer.objective(problem, full2), confirmed=True)
             if second.obj < best.obj:
                 best = second
+        if step == 0:
+            best = polish_gap(problem, scorer, best, fitter)
         if moves:
             st = realign(problem, scorer, State(best.model, best.prediction, predict_qs(problem, best.model),
                                                 best.obj), layout=hyp.key not in LAYOUT_HELD_ON_CONFIRM)
