@@ -68,6 +68,11 @@ SCREENED_OUT_BY_DYNAMICS = ("pad_stiffness",)
 #: few times at points of its own and is judged in order of evidence (judged after the supports,
 #: fresh pair 1718's unmodelled flat made a heavier wagon pay, a spurious finding).
 JUDGED_LAST = ("rail_corrugation",)
+#: ... and while such a candidate waits above its own threshold, the candidates judged before it need
+#: the common threshold, not a lower one of their own: those were calibrated on rounds without a
+#: strong unexplained effect in the residual.  (Fresh pair 1711, pads and a corrugation of Delta BIC
+#: 862: a hanging sleeper that is not there scored 25 against the round-one 20 and was accepted
+#: first; the true support effects judged before a corrugation score 149-369.)
 #: A soft spot over at most this many sleepers is as narrow as one unsupported sleeper's basin.
 NARROW_SPAN = 2
 
@@ -123,7 +128,7 @@ def baseline(problem, progress=None):
     return scorer, state_of(problem, scorer, model, full)
 
 
-def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round_, log):
+def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round_, log, floor=-np.inf):
     """Simulate a candidate with the solver and judge it twice: its Delta BIC on all data must
     exceed the threshold, and from round CV_FROM_ROUND on it must predict held-out passages
     (cross-validation, railedu.diagnose.crossval).  Returns (hyp, candidate, Delta BIC) or None."""
@@ -134,7 +139,7 @@ def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round
     # the first effect is judged by its Delta BIC (calibrated on healthy tracks); every further one must
     # also predict held-out passages, so that it cannot merely absorb what an accepted effect left over
     need_cv = CROSS_VALIDATE and round_ >= CV_FROM_ROUND - 1
-    passed = dbic_full > _threshold(hyp.key, threshold, round_) and (cv_ok or not need_cv)
+    passed = dbic_full > max(_threshold(hyp.key, threshold, round_), floor) and (cv_ok or not need_cv)
     log.append({"round": round_ + 1, "hypothesis": hyp.key, "parameters": c.parameters,
                 "delta_bic_surrogate": round(float(dbic_sur), 1), "delta_bic": round(float(dbic_full), 1),
                 "cv_gain": {k: None if g is None else round(float(g), 1) for k, g in gains.items()},
@@ -163,7 +168,7 @@ def support_tie_break(options, margin: float = AMBIGUITY_MARGIN):
     return u if b - a + 1 <= NARROW_SPAN else s
 
 
-def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, round_, log):
+def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, round_, log, floor=-np.inf):
     """An unsupported sleeper and a soft spot look alike on the surrogate: judge the other one
     with the solver too (and, for a narrow soft spot, an unsupported sleeper under each of its
     sleepers) and choose by support_tie_break.  Returns ((hyp, candidate, Delta BIC), the
@@ -172,7 +177,7 @@ def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, ro
     for h2, c2, d2 in cands:
         near = d2 > _threshold(h2.key, threshold, round_) - SCREEN_MARGIN
         if h2.key in SUPPORT_PAIR and h2.key != judged[0].key and near:
-            other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log)
+            other = _judge(problem, scorer, state, h2, c2, d2, fitter, threshold, round_, log, floor)
             if other is not None:
                 options.append((*other, d2))
     soft = [o for o in options if o[0].key == "soft_spot"]
@@ -187,7 +192,7 @@ def _support_choice(problem, scorer, state, judged, cands, fitter, threshold, ro
             if c is None:
                 continue
             d = scorer.delta_bic(state.obj, c.obj, c.n_params)
-            other = _judge(problem, scorer, state, unsup, c, d, fitter, threshold, round_, log)
+            other = _judge(problem, scorer, state, unsup, c, d, fitter, threshold, round_, log, floor)
             if other is not None:
                 options.append((*other, d))
     choice = support_tie_break(options)
@@ -273,14 +278,16 @@ def diagnose(recording, scenario, progress=None, threshold: float = ACCEPT_DELTA
                         or (dynamic and t[0].key in SCREENED_OUT_BY_DYNAMICS)]
             # a corrugation's fit is only as good as the train's timing (see JUDGED_LAST)
             eligible.sort(key=lambda t: t[0].key in JUDGED_LAST)      # stable: the order kept otherwise
+            waiting = any(t[0].key in JUDGED_LAST and t[2] > _threshold(t[0].key, threshold, round_) for t in eligible)
             for hyp, c, dbic in eligible[:MAX_JUDGED]:
                 f = _fitter_for(hyp, fitters)
-                judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log)
+                floor = threshold if waiting and hyp.key not in JUDGED_LAST else -np.inf
+                judged = _judge(problem, f.scorer, f.state, hyp, c, dbic, f, threshold, round_, log, floor)
                 if judged is None:
                     continue
                 if hyp.key in SUPPORT_PAIR:
                     judged, dbic = _support_choice(problem, f.scorer, f.state, (*judged, dbic), cands, f,
-                                                   threshold, round_, log)
+                                                   threshold, round_, log, floor)
                 hyp, c, dbic_full = judged
                 found = (hyp, c, dbic_full, state)
                 for h2, c2, d2 in cands:
