@@ -130,8 +130,9 @@ def baseline(problem, progress=None):
 
 def _judge(problem, scorer, state, hyp, cand, dbic_sur, fitter, threshold, round_, log, floor=-np.inf):
     """Simulate a candidate with the solver and judge it twice: its Delta BIC on all data must
-    exceed the threshold, and from round CV_FROM_ROUND on it must predict held-out passages
-    (cross-validation, railedu.diagnose.crossval).  Returns (hyp, candidate, Delta BIC) or None."""
+    exceed the threshold (and ``floor``, see JUDGED_LAST), and from round CV_FROM_ROUND on it must
+    predict held-out passages (cross-validation, railedu.diagnose.crossval).  Returns (hyp, candidate,
+    Delta BIC) or None."""
     c = confirm(problem, scorer, hyp, cand, fitter)
     dbic_full = scorer.delta_bic(state.obj, c.obj, c.n_params)
     gains = crossval.cv_gains(scorer, problem, state.full, c.prediction, c.model)
