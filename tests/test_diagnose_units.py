@@ -180,6 +180,28 @@ def test_cross_validation_does_not_charge_an_effect_for_what_neither_model_expla
     assert s_base - s_true > 0.5 * y.size
 
 
+def test_the_passage_of_a_wheel_with_a_flat_is_not_held_out(monkeypatch):
+    """Four passages (folds), the fourth that of a wheel with a flat.  The candidate explains the bump
+    of every passage, but also changes the flat wheel's impacts in a way the data do not show (a spike
+    of 8 on five samples: how a support defect would change the strikes of a flat fitted without it).
+    Held out, that passage alone decides against the effect; kept in training (the rule), the other
+    three passages judge it and it predicts them.  Both signs are far from zero: the spike costs
+    ~ 640 / 0.3^2 in its fold, each bump gains ~ 60 / 0.3^2."""
+    from types import SimpleNamespace
+    from railedu.diagnose import crossval
+    _, bumps, y, scorer, problem, folds = _cv_setup()
+    problem.y = y
+    problem.quantities = ("rail_acceleration_ms2",) * 2          # no leave-one-channel-out split
+    monkeypatch.setattr(crossval, "passage_folds", lambda problem, model: folds)
+    change = bumps.copy()
+    change[:, 700:705] += 8.0                                      # inside the fourth fold (t >= 0.75)
+    base = np.zeros_like(y)
+    plain = crossval.cv_gains(scorer, problem, base, change, SimpleNamespace(flats=()))["passages"]
+    flat = crossval.cv_gains(scorer, problem, base, change, SimpleNamespace(flats=((4, 1.0, 60.0, 17.0),)))
+    assert plain < -100.0
+    assert flat["passages"] > 100.0 and flat["channels"] is None
+
+
 def test_leave_one_channel_out_uses_the_reference_level_for_the_held_out_channel():
     from railedu.diagnose.crossval import channel_folds, held_out_score
     _, bumps, y, scorer, problem, _ = _cv_setup()

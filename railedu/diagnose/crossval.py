@@ -31,6 +31,13 @@ Such a split is reported as not testable (None) when one fold carries more than
 
     CV gain = sum over folds of S(base) - S(candidate)     (positive: the effect predicts)
 
+The passage of a wheel with a flat in the model is not held out (it stays in every training set):
+its impacts respond to the support they strike, and that response was fitted on that passage
+alone, so no other passage can predict how a support candidate changes it.  (Fresh pair 1709, a
+hanging sleeper under a flat's impacts: the sleeper, Delta BIC 274, failed with -251 on the flat
+wheel's passage and a soft spot over it, 97, was kept instead; without that fold +300 and -123.)
+Whether a split is testable at all is decided on every fold.
+
 A misfit level never falls below the channel's floor (as in the Scorer).
 """
 from __future__ import annotations
@@ -133,6 +140,12 @@ def cv_gains(scorer, problem, base_prediction, cand_prediction, model) -> dict:
         if len(folds) < 2 or shares.max() > ONE_FOLD_SHARE:
             out[name] = None
             continue
+        if name == "passages":      # the flat wheels' passages stay in training (module docstring)
+            struck = {int(f[0]) for f in model.flats}
+            folds = [f for j, f in enumerate(folds) if j + 1 not in struck]
+            if len(folds) < 2:
+                out[name] = None
+                continue
         base, levels = held_out_score(scorer, problem, base_prediction, folds, sigma_ref)
         cand, _ = held_out_score(scorer, problem, base_prediction, folds, sigma_ref, change=change,
                                  score_levels=levels)
