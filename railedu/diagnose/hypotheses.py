@@ -257,6 +257,9 @@ def scaled_gaps(track, factor: float):
 
 #: The coarse grid on which every candidate sleeper's closing gap is first tried [mm].
 COARSE_GAPS_MM = (0.1, 0.25, 0.6)
+#: A gap fitted at this share of the sleeper's largest travel or more is one the axles never close
+#: (``closing_travel_mm``): only a lower bound is reported.
+NEVER_CLOSED_SHARE = 0.97
 
 
 def fit_unsupported(fitter, structure=None):
@@ -286,7 +289,7 @@ def fit_unsupported(fitter, structure=None):
         f = lambda lg: fitter.sur_obj(with_defect(st.model, Defect("unsupported_sleeper", sleeper=k,  # noqa: E731
                                                                    gap_mm=float(np.exp(lg)))))
         a, b = interval_1d(f, np.log(gap), obj, np.log(0.02), np.log(3.0))
-        if gap >= 0.97 * travel:
+        if gap >= NEVER_CLOSED_SHARE * travel:
             notes.append(f"the axles never close the gap: it is at least {travel:.2f} mm (only a lower bound "
                          "can be given)")
             gap = None

@@ -35,7 +35,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from railedu.diagnose.fit import Fitter, State, interval_1d, minimise_1d
-from railedu.diagnose.hypotheses import closing_travel_mm, weighted_residuals, with_gap
+from railedu.diagnose.hypotheses import NEVER_CLOSED_SHARE, closing_travel_mm, weighted_residuals, with_gap
 from railedu.diagnose.problem import predict_full, predict_qs
 from railedu.vehicle import RailVehicle
 
@@ -140,8 +140,8 @@ def polish_gap(problem, scorer, cand, fitter):
         return cand
     k = cand.structure
     lo = np.log(g0 / GAP_POLISH_RANGE)
-    hi = max(np.log(min(g0 * GAP_POLISH_RANGE, 0.97 * closing_travel_mm(problem, cand.model))),
-             np.log(g0))
+    never_closed = NEVER_CLOSED_SHARE * closing_travel_mm(problem, cand.model)
+    hi = max(np.log(min(g0 * GAP_POLISH_RANGE, never_closed)), np.log(g0))
     runs = {}
 
     def obj(lg):
