@@ -201,7 +201,8 @@ def run_case(args):
             "rms_reduction_deflection": 1 - rep.relative_rms_of("deflection_mm"),
             "rms_reduction_by_findings": 1 - rep.relative_rms_of(before=rep.scatter_only_rms),
             "excess_reduction_by_findings": excess_reduction(rep, case.truth["noise_sd"]),
-            "level_named": rep.level_named,
+            "level_named": rep.level_named, "deflection_level": rep.localisation.get("deflection_level"),
+            "pad_compression": rep.localisation.get("pad_compression"),
             "model_form_channels": rep.localisation.get("model_form_channels", []),
             "param_errors": errs, "localisation": loc, "wall_s": wall, "log": js["search_log"],
             "channels": list(case.recording.channels)}

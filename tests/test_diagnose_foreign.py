@@ -117,13 +117,16 @@ def test_another_models_braking_or_speeding_train_is_a_speed_change(acceleration
 
 
 def test_another_models_lighter_train_is_named_as_load_or_track_stiffness(healthy):
-    """Wheel loads 0.6 of the believed: no finding claims a load or a stiffer track (deflections
-    cannot tell them apart), and the deflection level, relative to the healthy recording's, is 0.6
-    to 3 % (quasi-static deflection is linear in the load; measured 0.591)."""
+    """Wheel loads 0.6 of the believed: no hypothesis can claim a load or a stiffer track
+    (deflections cannot tell them apart), so the one finding is the deflection level, a
+    vehicle_mismatch naming both; relative to the healthy recording's it is 0.6 to 3 %
+    (quasi-static deflection is linear in the load; measured 0.591)."""
     rep = diagnose(foreign_recording(load_factor=0.6), _believed())
-    assert rep.findings == ()
+    assert rep.effects == ["vehicle_mismatch"]
+    assert "track_stiffness_factor" in rep.findings[0].parameters
     level = rep.localisation["deflection_level"] / healthy.localisation["deflection_level"]
     assert level == pytest.approx(0.6, rel=0.03)
+    assert rep.findings[0].parameters["load_factor"] == pytest.approx(rep.localisation["deflection_level"], abs=1e-3)
     assert rep.level_named
 
 

@@ -538,8 +538,10 @@ def test_the_joint_refit_takes_out_exactly_the_one_effect():
 
 def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
     """Believed loaded, ran empty: deflections alone cannot tell a lighter wagon from a stiffer
-    track, so no finding claims either, but the report gives the deflection level and names both
-    (and the sensor that would separate them).  The same recording with the believed wagon: level 1."""
+    track, so no hypothesis pays for itself, but the deflection level is far outside a healthy
+    track's: the report makes it a vehicle_mismatch finding that names both readings (the load
+    factor and the track stiffness factor level^(-4/3)) and the sensor that would separate them.
+    The same recording with the believed wagon: level 1 and no finding."""
     from dataclasses import replace
     from railedu.diagnose import diagnose
     from railedu.vehicle import vehicle_model
@@ -553,11 +555,20 @@ def test_an_empty_wagon_is_reported_as_load_or_track_stiffness():
     assert rep.localisation["deflection_level"] == pytest.approx(ratio, rel=0.03)
     assert rep.level_named
     assert any("axle load" in a["finding"] and "stiff" in a["alternative"] for a in rep.cannot_tell_apart)
-    assert "wheel-load" in rep.summary()
+    assert rep.effects == ["vehicle_mismatch"]
+    f = rep.findings[0]
+    assert f.parameters["load_factor"] == pytest.approx(ratio, rel=0.03)
+    # w ~ k^(-3/4) on an elastic foundation: the stiffer track that deflects as little
+    assert f.parameters["track_stiffness_factor"] == pytest.approx(ratio ** (-4 / 3), rel=0.05)
+    lo, hi = f.intervals["load_factor"]
+    assert lo < ratio < hi * 1.03
+    # one gain for all deflection channels takes out nearly all of a 45 % too deep basin
+    assert f.rms_reduction > 0.8
+    assert "wheel-load" in rep.summary() and "cannot tell" in rep.summary()
     rec, believed = _recording_of(presets.zakeri2020_track())
     rep = diagnose(rec, believed)
     assert rep.localisation["deflection_level"] == pytest.approx(1.0, abs=0.02)
-    assert not rep.cannot_tell_apart and not rep.level_named
+    assert not rep.cannot_tell_apart and not rep.level_named and rep.findings == ()
 
 
 def test_pads_stiffer_than_the_search_reaches_are_reported_as_a_bound():
@@ -685,9 +696,9 @@ def test_the_pad_compression_under_a_sensor_sleeper_is_read_off_rail_minus_sleep
     compression of about 0.1 mm).  Outside 0.6-1.6 the report names "this pad or all pads"."""
     from dataclasses import replace
     from railedu.diagnose import engine, quasistatic
-    from railedu.diagnose.localise import pad_compression
+    from railedu.diagnose.localise import deflection_level_fit, pad_compression, pad_compression_fits
     from railedu.diagnose.problem import build_problem
-    from railedu.diagnose.report import _pad_ambiguities
+    from railedu.diagnose.levels import pad_ambiguities as _pad_ambiguities, pad_findings, relative_compressions
     from railedu.scenario import Sensor
     from railedu.track import Defect
     track = presets.zakeri2020_track()
@@ -711,3 +722,51 @@ def test_the_pad_compression_under_a_sensor_sleeper_is_read_off_rail_minus_sleep
     named = _pad_ambiguities(c)
     assert len(named) == 1 and "sleeper 30" in named[0]["finding"] and "every pad" in named[0]["alternative"]
     assert _pad_ambiguities({30: 1.1}) == []
+    # far beyond the +-25 % of a real track's pads: a pad_stiffness finding, measured at sleeper 30,
+    # whose interval (that pad's own scatter) holds the true factor 3
+    fits = relative_compressions(pad_compression_fits(problem, state.full),
+                                 deflection_level_fit(problem, state.full))
+    found = pad_findings(problem, fits)
+    assert len(found) == 1 and found[0].parameters["measured_at_sleeper"] == 30
+    assert found[0].parameters["factor"] == pytest.approx(1 / fits[30][0], rel=1e-3)
+    lo, hi = found[0].intervals["factor"]
+    assert lo < 3.0 < hi
+    assert pad_findings(problem, {30: (1.1, 0.01, 17.4)}) == []
+
+
+def test_a_level_beyond_the_scatter_is_a_finding_unless_a_found_gain_reads_it_back_in_range():
+    """The deflection level 0.73 (an empty wagon, or a track 0.73^(-4/3) = 1.52 times as stiff) is
+    outside 0.85-1.4: a vehicle_mismatch finding whose load-factor interval is the level over the
+    healthy tracks' 1.00-1.26.  With a deflection sensor's gain found at 1.37, "the others read
+    1/1.37 too little" puts the level at 0.73 x 1.37 = 1.00: no finding.  Level 1.1: none."""
+    from types import SimpleNamespace
+    from railedu.diagnose.levels import level_finding
+    problem = SimpleNamespace(x_m=np.array([17.4, 18.6]), t_s=np.linspace(0.0, 1.0, 11))
+    f = level_finding(problem, (0.73, 0.9))
+    assert f.effect == "vehicle_mismatch" and f.delta_bic is None
+    assert f.parameters["load_factor"] == pytest.approx(0.73)
+    assert f.parameters["track_stiffness_factor"] == pytest.approx(0.73 ** (-4 / 3), rel=1e-3)
+    assert f.intervals["load_factor"] == pytest.approx([0.73 / 1.26, 0.73], abs=1e-3)
+    assert f.rms_reduction == 0.9
+    assert level_finding(problem, (0.73, 0.9), [1.37]) is None
+    assert level_finding(problem, (0.73, 0.9), [1.1]) is not None     # 0.80: still out of range
+    assert level_finding(problem, (1.1, 0.2)) is None
+    assert level_finding(problem, None) is None
+
+
+def test_the_deflection_level_fit_recovers_a_common_gain_with_offsets_free():
+    """y_c = s m_c + o_c exactly (s = 0.7, offsets 0.1 and -0.2): s to machine precision and the
+    whole residual at s = 1 removed.  With noise of sd 0.01 the residual at s = 1 is 0.3 (m_c -
+    mean m_c) plus the noise and the free s leaves the noise: reduction 1 - 0.01 / rms of that,
+    to 0.01 (the noise's own sampling spread over 350 samples is about 4 % of 0.01)."""
+    from railedu.diagnose.localise import scale_fit
+    rng = np.random.default_rng(3)
+    m = np.concatenate([np.sin(np.linspace(0, 3, 200)), np.cos(np.linspace(0, 2, 150))])
+    g = np.concatenate([np.zeros(200, int), np.ones(150, int)])
+    y = 0.7 * m + np.where(g == 0, 0.1, -0.2)
+    s, red = scale_fit(m, y, g)
+    assert s == pytest.approx(0.7, abs=1e-12) and red == pytest.approx(1.0, abs=1e-9)
+    s, red = scale_fit(m, y + 0.01 * rng.standard_normal(len(y)), g)
+    centred = np.concatenate([m[g == k] - m[g == k].mean() for k in (0, 1)])
+    expected = 1 - 0.01 / np.sqrt(np.mean((0.3 * centred) ** 2) + 0.01 ** 2)
+    assert s == pytest.approx(0.7, abs=0.01) and red == pytest.approx(expected, abs=0.01)

@@ -88,20 +88,38 @@ def load_scaling(problem, prediction) -> dict:
     return out
 
 
-def deflection_level(problem, prediction):
-    """The measured deflections over the model's, one gain s for all deflection channels:
-    y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds 20 % of
-    its peak; None without a deflection channel.  A load change and a change of the whole
-    track's stiffness both scale it, and nothing else in a deflection recording tells them apart."""
+def scale_fit(m, y, groups):
+    """(s, reduction): least squares y = s m + o_g with an offset o_g per group, and the share of
+    the RMS residual that the free s removes against s = 1 (the offsets refitted)."""
+    n_g = int(groups.max()) + 1
+    dummies = (groups[:, None] == np.arange(n_g)[None, :]).astype(float)
+    sol, *_ = np.linalg.lstsq(np.column_stack([m, dummies]), y, rcond=None)
+    free = y - np.column_stack([m, dummies]) @ sol
+    o1, *_ = np.linalg.lstsq(dummies, y - m, rcond=None)
+    unit = y - m - dummies @ o1
+    rms_unit = float(np.sqrt(np.mean(unit ** 2)))
+    return float(sol[0]), (1.0 - float(np.sqrt(np.mean(free ** 2))) / rms_unit if rms_unit > 0 else 0.0)
+
+
+def deflection_level_fit(problem, prediction):
+    """(s, reduction): the measured deflections over the model's, one gain s for all deflection
+    channels, y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds
+    20 % of its peak, and the share of that RMS residual s removes (``scale_fit``); None without a
+    deflection channel.  A load change and a change of the whole track's stiffness both scale it,
+    and nothing else in a deflection recording tells them apart."""
     parts = list(_loaded_samples(problem, prediction))
     if not parts:
         return None
     m = np.concatenate([mc[sel] for _, mc, sel in parts])
     which = np.concatenate([np.full(sel.sum(), i) for i, (_, _, sel) in enumerate(parts)])
-    X = np.column_stack([m, which[:, None] == np.arange(len(parts))[None, :]]).astype(float)
     y = np.concatenate([problem.y[c][sel] for c, _, sel in parts])
-    sol, *_ = np.linalg.lstsq(X, y, rcond=None)
-    return float(sol[0])
+    return scale_fit(m, y, which)
+
+
+def deflection_level(problem, prediction):
+    """The deflection level s of ``deflection_level_fit`` (None without a deflection channel)."""
+    fit = deflection_level_fit(problem, prediction)
+    return None if fit is None else fit[0]
 
 
 #: Rail and sleeper deflection sensors this close [m] measure the same sleeper's pad compression.
@@ -112,11 +130,12 @@ SAME_PLACE_M = 0.05
 PAD_COMPRESSION_RANGE = (0.6, 1.6)
 
 
-def pad_compression(problem, prediction) -> dict:
-    """{sleeper: c}: the measured rail minus sleeper deflection where a rail and a sleeper
-    deflection sensor stand at the same place (the compression of that sleeper's pad), over the
-    model's, y_r - y_s = c (m_r - m_s) + o, over the samples where the model's compression
-    exceeds 20 % of its peak.  A pad k times as stiff as believed gives c ~ 1 / k."""
+def pad_compression_fits(problem, prediction) -> dict:
+    """{sleeper: (c, reduction, x_m)}: the measured rail minus sleeper deflection where a rail and
+    a sleeper deflection sensor stand at the same place (the compression of that sleeper's pad),
+    over the model's, y_r - y_s = c (m_r - m_s) + o, over the samples where the model's
+    compression exceeds 20 % of its peak; the share of that RMS residual c removes
+    (``scale_fit``); the sensors' position.  A pad k times as stiff as believed gives c ~ 1 / k."""
     out = {}
     for s, qs in enumerate(problem.quantities):
         if qs != "sleeper_deflection_mm":
@@ -127,11 +146,15 @@ def pad_compression(problem, prediction) -> dict:
                 sel = problem.usable[r] & problem.usable[s] & (np.abs(m) > 0.2 * (float(np.max(np.abs(m))) or 1.0))
                 if sel.sum() < 8:
                     continue
-                X = np.column_stack([m[sel], np.ones(sel.sum())])
-                (c, _), *_ = np.linalg.lstsq(X, (problem.y[r] - problem.y[s])[sel], rcond=None)
-                out[problem.scenario.track.sleeper_at(problem.x_m[s])] = round(float(c), 3)
+                c, red = scale_fit(m[sel], (problem.y[r] - problem.y[s])[sel], np.zeros(sel.sum(), int))
+                out[problem.scenario.track.sleeper_at(problem.x_m[s])] = (round(c, 3), red, float(problem.x_m[s]))
                 break
     return out
+
+
+def pad_compression(problem, prediction) -> dict:
+    """{sleeper: c} of ``pad_compression_fits``."""
+    return {k: v[0] for k, v in pad_compression_fits(problem, prediction).items()}
 
 
 def localise(problem, scorer, model, prediction) -> dict:

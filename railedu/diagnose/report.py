@@ -9,7 +9,9 @@ removed); ``final_rms``: the final model, findings added and its discrepancy ter
 track's sleeper-to-sleeper scatter, load and level, timing, offsets) fitted;
 ``scatter_only_rms``: the believed model with only those terms fitted, i.e. what the normal
 scatter of a real track explains without any finding.  A finding's own ``rms_reduction``
-compares the fitted models just before and after it was added.  ``Report.summary()`` is the
+compares the fitted models just before and after it was added.  Besides the catalogue's accepted
+effects and the sensor faults, ``findings`` holds the levels far beyond a healthy track's scatter
+that no hypothesis claimed (railedu.diagnose.levels: the deflection level, a pad's compression).  ``Report.summary()`` is the
 plain-word text; ``Report.plot(path)`` draws every channel before and after, and the residual by
 axle and sensor.
 """
@@ -21,50 +23,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from railedu.diagnose.accelerometers import GAIN_TOLERANCE
-from railedu.diagnose.localise import (DEFLECTION_LEVEL_RANGE, PAD_COMPRESSION_RANGE, deflection_level,
-                                       localise, pad_compression)
+from railedu.diagnose.finding import Finding, explain
+from railedu.diagnose.levels import beyond_scatter
+from railedu.diagnose.localise import deflection_level_fit, localise, pad_compression_fits
 from railedu.diagnose.select import with_discrepancy
 from railedu.vehicle import vehicle_model
 
 FORMAT = "railedu-diagnosis/1"
-
-EXPLAIN = {
-    "unsupported_sleeper": "the model left out a gap under sleeper {sleeper}: it hangs from the rail and the rail "
-                           "deflects more as each axle rolls over it",
-    "soft_spot": "the model left out soft ballast and subgrade under sleepers {from_sleeper} to {to_sleeper} "
-                 "(stiffness {stiffness_factor} times the believed one)",
-    "pad_stiffness": "the model's rail pads are {factor} times too {word}",
-    "speed_change": "the train did not run at one speed: it went from {v_start_kmh} to {v_end_kmh} km/h "
-                    "({acceleration_ms2} m/s^2) while passing the sensors",
-    "wheel_flat": "the model left out a flat of {depth_mm} mm on wheel {wheel}, which strikes the rail once per "
-                  "revolution",
-    "rail_corrugation": "the model left out rail corrugation of wavelength {wavelength_m} m and amplitude "
-                        "{amplitude_mm} mm",
-    "sensor_clipping": "the sensor {channel} saturates at {limit}: those samples are left out; this is a sensor "
-                       "fault, not track physics",
-    "vehicle_mismatch": "the vehicle is not the believed one: {detail}",
-    "sensor_gain": "the sensor {channel} reads {gain} times the deflection the other sensors and the model imply "
-                   "(its gain or calibration is off); this is a sensor fault, not track physics",
-}
-
-
-@dataclass(frozen=True)
-class Finding:
-    effect: str
-    parameters: dict
-    where: dict
-    rms_reduction: float
-    evidence: str
-    explanation: str
-    intervals: dict = field(default_factory=dict)
-    delta_bic: float | None = None
-
-    def to_dict(self) -> dict:
-        return {"effect": self.effect, "parameters": self.parameters, "where": self.where,
-                "rms_reduction": round(float(self.rms_reduction), 4), "evidence": self.evidence,
-                "explanation": self.explanation, "intervals": self.intervals,
-                "delta_bic": None if self.delta_bic is None else round(float(self.delta_bic), 1)}
-
 
 @dataclass(frozen=True)
 class Report:
@@ -138,11 +103,8 @@ class Report:
                          "scatter fitted (model-form error, e.g. a beam theory without shear); support, pad, load "
                          "and speed effects were judged without it.")
         if not self.findings:
-            level = self.localisation.get("deflection_level")
             lines.append("No finding: nothing the catalogue knows explains the residual better than the normal "
-                         "sleeper-to-sleeper scatter of a real track" + (
-                             f", but the deflections as a whole are {level:.2f} times the model's (see below)."
-                             if self.level_named else "."))
+                         "sleeper-to-sleeper scatter of a real track.")
         for f in self.findings:
             lines.append(f"{f.explanation[0].upper()}{f.explanation[1:]}. Evidence: {f.evidence}.")
         for amb in self.cannot_tell_apart:
@@ -230,35 +192,6 @@ def _where(problem, cand):
     return {"x_m": round(float(x), 3), "t_s": times_at(x)}
 
 
-def _explain(effect, params):
-    p = dict(params)
-    if effect == "pad_stiffness":
-        f = p["factor"]
-        p = {"factor": round(f if f >= 1 else 1 / f, 2), "word": "soft" if f >= 1 else "stiff"}
-    try:
-        return EXPLAIN[effect].format(**p)
-    except (KeyError, IndexError):
-        return effect
-
-
-def _pad_ambiguities(pads: dict) -> list:
-    """A pad compression outside PAD_COMPRESSION_RANGE under a sensor sleeper, no pad finding:
-    one pad or all of them (one sleeper's pads scatter by +-25 %, so one pad cannot tell)."""
-    out = []
-    for k, c in pads.items():
-        if c > 0 and not PAD_COMPRESSION_RANGE[0] <= c <= PAD_COMPRESSION_RANGE[1]:
-            word = f"{1 / c:.2f} times as stiff" if c < 1 else f"{c:.2f} times as soft"
-            out.append({"finding": f"the pad under sleeper {k} is about {word} as believed (its compression, rail "
-                                   f"minus sleeper deflection, is {c:.2f} times the model's)",
-                        "alternative": "every pad so (pad_stiffness): one pad's own scatter and a change of all "
-                                       "pads look alike under one sleeper",
-                        "alternative_parameters": {"sleeper": k, "pad_compression": c},
-                        "delta_bic_gap": 0.0,
-                        "sensor_that_would_settle_it": "a sleeper deflection sensor under another sleeper, next "
-                                                       "to a rail deflection sensor"})
-    return out
-
-
 def _accelerometer_gain_findings(problem, final, found_gains) -> list:
     """``sensor_gain`` findings of the accelerometers whose gain against the deflection sensor beside
     them is off (railedu.diagnose.accelerometers; those channels were used divided by it).  When the
@@ -303,7 +236,7 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
             findings.append(Finding("sensor_clipping", params, {"x_m": Recording_x(c.channel), "t_s": None},
                                     1.0 - use / full if full > 0 else 0.0,
                                     f"{c.clipped_samples} samples held exactly at {lim:.4g}, far more than any "
-                                    "value just inside it", _explain("sensor_clipping", params)))
+                                    "value just inside it", explain("sensor_clipping", params)))
     found_gains = {c.parameters["channel"]: c.parameters["gain"] for _, c, _, _ in accepted
                    if c.effect == "sensor_gain"}
     findings += _accelerometer_gain_findings(problem, final, found_gains)
@@ -315,7 +248,7 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
         ev = (f"Delta BIC = {dbic:.0f} (threshold {threshold:.0f}, effective samples {scorer.n_eff_total:.0f}); "
               f"relative RMS residual down by {100 * red:.0f} %" + (f"; {notes}" if notes else ""))
         findings.append(Finding(cand.effect, cand.parameters, _where(problem, cand), red, ev,
-                                _explain(cand.effect, cand.parameters), cand.intervals, dbic))
+                                explain(cand.effect, cand.parameters), cand.intervals, dbic))
         prev = cand.prediction
     del prev
     k = problem.kin
@@ -334,22 +267,13 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
                               for c, j, t, v in k.table]}
     loc = localise(problem, scorer, base.model, base.full)
     loc["model_form_channels"] = list(model_form_channels)
-    level = deflection_level(problem, final.full)
-    loc["deflection_level"] = None if level is None else round(level, 3)
-    ambiguities = list(ambiguities)
-    if level is not None and not DEFLECTION_LEVEL_RANGE[0] <= level <= DEFLECTION_LEVEL_RANGE[1]:
-        # deflection scales with the load, and as k^(-3/4) with a beam's foundation stiffness k
-        ambiguities.append({"finding": f"an axle load {level:.2f} times the believed one",
-                            "alternative": f"a track about {level ** (-4 / 3):.2f} times as stiff as believed "
-                                           "(pads, ballast and subgrade together; deflection ~ k^(-3/4))",
-                            "alternative_parameters": {"deflection_level": round(level, 3)},
-                            "delta_bic_gap": 0.0,
-                            "sensor_that_would_settle_it": "a wheel-load measuring site (strain gauges on the rail "
-                                                           "web between two sleepers)"})
-    pads = pad_compression(problem, final.full)
-    loc["pad_compression"] = {str(k): v for k, v in pads.items()}
-    if "pad_stiffness" not in {f.effect for f in findings}:
-        ambiguities += _pad_ambiguities(pads)
+    level_fit = deflection_level_fit(problem, final.full)
+    loc["deflection_level"] = None if level_fit is None else round(level_fit[0], 3)
+    pad_fits = pad_compression_fits(problem, final.full)
+    loc["pad_compression"] = {str(k): v[0] for k, v in pad_fits.items()}
+    extra, named = beyond_scatter(problem, findings, level_fit, pad_fits, found_gains)
+    findings += extra
+    ambiguities = list(ambiguities) + named
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
     after = with_discrepancy(scorer, problem, final.full)
