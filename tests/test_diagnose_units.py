@@ -738,7 +738,8 @@ def test_a_level_beyond_the_scatter_is_a_finding_unless_a_found_gain_reads_it_ba
     """The deflection level 0.73 (an empty wagon, or a track 0.73^(-4/3) = 1.52 times as stiff) is
     outside 0.85-1.4: a vehicle_mismatch finding whose load-factor interval is the level over the
     healthy tracks' 1.00-1.26.  With a deflection sensor's gain found at 1.37, "the others read
-    1/1.37 too little" puts the level at 0.73 x 1.37 = 1.00: no finding.  Level 1.1: none."""
+    1/1.37 too little" puts the level at 0.73 x 1.37 = 1.00: no finding.  Level 1.1: none.  Nor
+    when one deflection channel's own level is in range (a load scales them all alike)."""
     from types import SimpleNamespace
     from railedu.diagnose.levels import level_finding
     problem = SimpleNamespace(x_m=np.array([17.4, 18.6]), t_s=np.linspace(0.0, 1.0, 11))
@@ -752,6 +753,10 @@ def test_a_level_beyond_the_scatter_is_a_finding_unless_a_found_gain_reads_it_ba
     assert level_finding(problem, (0.73, 0.9), [1.1]) is not None     # 0.80: still out of range
     assert level_finding(problem, (1.1, 0.2)) is None
     assert level_finding(problem, None) is None
+    # a load scales every deflection channel alike: one channel in range says something local
+    assert level_finding(problem, (0.73, 0.9), channel_levels={"a": 0.70, "b": 0.76}) is not None
+    assert level_finding(problem, (0.73, 0.9), channel_levels={"a": 0.55, "b": 1.10}) is None
+    assert level_finding(problem, (1.74, 0.2), channel_levels={"a": 2.18, "b": 1.10}) is None
 
 
 def test_the_deflection_level_fit_recovers_a_common_gain_with_offsets_free():
@@ -770,3 +775,32 @@ def test_the_deflection_level_fit_recovers_a_common_gain_with_offsets_free():
     centred = np.concatenate([m[g == k] - m[g == k].mean() for k in (0, 1)])
     expected = 1 - 0.01 / np.sqrt(np.mean((0.3 * centred) ** 2) + 0.01 ** 2)
     assert s == pytest.approx(0.7, abs=0.01) and red == pytest.approx(expected, abs=0.01)
+
+
+def test_a_gain_is_read_on_the_sensor_that_leaves_the_deflection_level_in_range():
+    """Two rail deflection sensors; the search put a gain of 1.37 on the first (Delta BIC 120) and
+    named 0.73 on the second (Delta BIC 96) as the alternative.  Read on the first, the deflections
+    as a whole are 0.78 times the model's, beyond a healthy track's 0.85-1.4; read on the second,
+    0.78 x 1.37 = 1.07.  The second is reported, with its own gain and Delta BIC, the first becomes
+    the alternative; the interval is the found one read on the other sensor.  With the level at
+    1.0 (in range) or 0.5 (0.5 x 1.37 = 0.69, out of range either way) nothing changes."""
+    from types import SimpleNamespace
+    from railedu.diagnose.finding import Finding
+    from railedu.diagnose.levels import gain_reading
+    a, b = "rail_deflection_mm@18.60", "rail_deflection_mm@17.40"
+    problem = SimpleNamespace(channels=(a, b), quantities=("rail_deflection_mm", "rail_deflection_mm"))
+    found = Finding("sensor_gain", {"channel": a, "gain": 1.37}, {"x_m": 18.6, "t_s": None}, 0.6, "Delta BIC = 120",
+                    "a reads 1.37", {"gain": [1.3, 1.44]}, 120.0)
+    named = {"finding": f"sensor_gain ({a} reads 1.37 times the deflection)",
+             "alternative": f"sensor_gain ({b} reads 0.73 times the deflection)",
+             "alternative_parameters": {"channel": b, "gain": 0.73, "delta_bic": 96.0}, "delta_bic_gap": 24.0,
+             "sensor_that_would_settle_it": "a calibration"}
+    findings, ambiguities = gain_reading(problem, [found], [named], (0.78, 0.9))
+    f = findings[0]
+    assert f.parameters == {"channel": b, "gain": 0.73} and f.delta_bic == 96.0 and f.where["x_m"] == 17.4
+    assert f.intervals["gain"] == pytest.approx([0.73 * 1.37 / 1.44, 0.73 * 1.37 / 1.3], abs=1e-4)
+    assert "1.07" in f.evidence and "0.78" in f.evidence
+    assert ambiguities[0]["alternative_parameters"] == {"channel": a, "gain": 1.37, "delta_bic": 120.0}
+    assert ambiguities[0]["finding"].startswith(f"sensor_gain ({b}") and ambiguities[0]["delta_bic_gap"] == -24.0
+    for level in (1.0, 0.5):
+        assert gain_reading(problem, [found], [named], (level, 0.9)) == ([found], [named])

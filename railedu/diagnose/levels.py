@@ -78,19 +78,24 @@ def pad_ambiguities(pads: dict) -> list:
     return out
 
 
-def level_finding(problem, level_fit, deflection_gains=()) -> Finding | None:
+def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) -> Finding | None:
     """A ``vehicle_mismatch`` finding when the final model's deflection level (s, reduction) lies
     outside DEFLECTION_LEVEL_RANGE, else None.
 
     ``deflection_gains``: the gains g of the deflection sensors found off (sensor_gain).  "Sensor A
     reads g times too much" at level s and "the other sensors read 1 / g times too little" at level
     s g fit alike (railedu.diagnose.gain), so the level counts as beyond the scatter only when every
-    such reading puts it outside the range."""
+    such reading puts it outside the range.  ``channel_levels`` {channel: s_c}
+    (``localise.channel_levels``): a load or the whole track's stiffness scales every deflection
+    channel alike, so each one's own level must lie beyond the range on the side of s as well (one
+    channel far off and another in range is something local or a sensor, not a load)."""
     if level_fit is None:
         return None
     s, reduction = level_fit
     lo, hi = DEFLECTION_LEVEL_RANGE
     if any(lo <= level <= hi for level in (s, *(s * g for g in deflection_gains))):
+        return None
+    if any((sc >= lo) if s < lo else (sc <= hi) for sc in (channel_levels or {}).values()):
         return None
     k = s ** (-4 / 3)
     params = {"detail": f"axle load about {s:.2f} times the believed one, or a track about {k:.2f} times as stiff "
@@ -126,7 +131,7 @@ def pad_findings(problem, pad_fits: dict) -> list:
                     {"factor": [round(f / (1 + PAD_SCATTER), 3), round(f / (1 - PAD_SCATTER), 3)]})]
 
 
-def beyond_scatter(problem, findings, level_fit, pad_fits, found_gains) -> tuple:
+def beyond_scatter(problem, findings, level_fit, channel_levels, pad_fits, found_gains) -> tuple:
     """(findings, cannot_tell_apart entries) that the final model's deflection level and pad
     compressions add to the report's ``findings``: the level when no axle-load finding was made,
     the pads when no pad finding was; ``found_gains`` {channel name: gain} of the sensor_gain findings."""
@@ -134,7 +139,7 @@ def beyond_scatter(problem, findings, level_fit, pad_fits, found_gains) -> tuple
     if not any(f.effect == "vehicle_mismatch" and "load_factor" in f.parameters for f in findings):
         gains = [g for ch, g in found_gains.items() if problem.quantities[problem.channels.index(ch)]
                  .endswith("deflection_mm")]
-        found = level_finding(problem, level_fit, gains)
+        found = level_finding(problem, level_fit, gains, channel_levels)
         if found is not None:
             extra.append(found)
             named.append(level_ambiguity(level_fit[0]))
@@ -143,3 +148,49 @@ def beyond_scatter(problem, findings, level_fit, pad_fits, found_gains) -> tuple
         extra += pad_findings(problem, relative)
         named += pad_ambiguities({k: v[0] for k, v in relative.items()})
     return extra, named
+
+
+def gain_reading(problem, findings, ambiguities, level_fit) -> tuple:
+    """(findings, ambiguities) with a deflection sensor's gain read on the other sensor where that
+    reading leaves the deflection level in range and the found one does not.
+
+    With two deflection sensors "A reads g times too much" at level s and "B reads about 1 / g too
+    little" at level s g fit alike but for the level (railedu.diagnose.gain), and the search's
+    evidence weighs the level with a linear discrepancy column (prior 15 % about 1).  When s lies
+    outside DEFLECTION_LEVEL_RANGE and s g inside it, the reading on A also needs the load or the
+    whole track to be far off, the reading on B needs nothing else: B is reported (its own fitted
+    gain and Delta BIC), and A becomes the alternative in ``cannot_tell_apart``."""
+    if level_fit is None:
+        return findings, ambiguities
+    s, _ = level_fit
+    lo, hi = DEFLECTION_LEVEL_RANGE
+    if lo <= s <= hi:
+        return findings, ambiguities
+    findings, ambiguities = list(findings), list(ambiguities)
+    for i, f in enumerate(findings):
+        ch = f.parameters.get("channel")
+        if f.effect != "sensor_gain" or ch not in problem.channels or not \
+                problem.quantities[problem.channels.index(ch)].endswith("deflection_mm"):
+            continue
+        g = f.parameters["gain"]
+        if not lo <= s * g <= hi:
+            continue
+        for j, a in enumerate(ambiguities):
+            alt = a.get("alternative_parameters", {})
+            if not (a["finding"].startswith(f"sensor_gain ({ch} ") and {"channel", "gain", "delta_bic"} <= set(alt)):
+                continue
+            params = {"channel": alt["channel"], "gain": alt["gain"]}
+            g_lo, g_hi = f.intervals.get("gain", (g, g))
+            scale = alt["gain"] * g          # the found interval, read on the other sensor
+            evidence = (f"read on {ch} (gain {g:.3g}): {f.evidence}; reported on {alt['channel']} (its own Delta BIC "
+                        f"{alt['delta_bic']:.0f}) because the two readings fit alike but for the model's deflection "
+                        f"level, which read on {ch} would be {s:.2f}, beyond a healthy track's {lo}-{hi}, and read "
+                        f"on {alt['channel']} is {s * g:.2f}")
+            findings[i] = Finding("sensor_gain", params, {"x_m": float(alt["channel"].partition("@")[2]), "t_s": None},
+                                  f.rms_reduction, evidence, explain("sensor_gain", params),
+                                  {"gain": [round(scale / g_hi, 4), round(scale / g_lo, 4)]}, alt["delta_bic"])
+            ambiguities[j] = dict(a, finding=a["alternative"], alternative=a["finding"],
+                                  alternative_parameters={"channel": ch, "gain": g, "delta_bic": f.delta_bic},
+                                  delta_bic_gap=-a["delta_bic_gap"])
+            break
+    return findings, ambiguities

@@ -116,6 +116,13 @@ def deflection_level_fit(problem, prediction):
     return scale_fit(m, y, which)
 
 
+def channel_levels(problem, prediction) -> dict:
+    """{channel: s_c}: each deflection channel's own level, y_c = s_c m_c + o_c (``scale_fit``) over
+    its loaded samples.  A load change scales every one alike; something local does not."""
+    return {problem.channels[c]: scale_fit(m[sel], problem.y[c][sel], np.zeros(sel.sum(), int))[0]
+            for c, m, sel in _loaded_samples(problem, prediction)}
+
+
 def deflection_level(problem, prediction):
     """The deflection level s of ``deflection_level_fit`` (None without a deflection channel)."""
     fit = deflection_level_fit(problem, prediction)

@@ -24,8 +24,8 @@ import numpy as np
 
 from railedu.diagnose.accelerometers import GAIN_TOLERANCE
 from railedu.diagnose.finding import Finding, explain
-from railedu.diagnose.levels import beyond_scatter
-from railedu.diagnose.localise import deflection_level_fit, localise, pad_compression_fits
+from railedu.diagnose.levels import beyond_scatter, gain_reading
+from railedu.diagnose.localise import channel_levels, deflection_level_fit, localise, pad_compression_fits
 from railedu.diagnose.select import with_discrepancy
 from railedu.vehicle import vehicle_model
 
@@ -271,9 +271,9 @@ def make_report(problem, scorer, base, final, accepted, ambiguities, log, wall_s
     loc["deflection_level"] = None if level_fit is None else round(level_fit[0], 3)
     pad_fits = pad_compression_fits(problem, final.full)
     loc["pad_compression"] = {str(k): v[0] for k, v in pad_fits.items()}
-    extra, named = beyond_scatter(problem, findings, level_fit, pad_fits, found_gains)
-    findings += extra
-    ambiguities = list(ambiguities) + named
+    extra, named = beyond_scatter(problem, findings, level_fit, channel_levels(problem, final.full), pad_fits,
+                                  found_gains)
+    findings, ambiguities = gain_reading(problem, findings + extra, list(ambiguities) + named, level_fit)
     loc["after"] = {"axle_by_sensor_max": float(np.nanmax(localise(problem, scorer, final.model, final.full)
                                                           ["axle_by_sensor"]))}
     after = with_discrepancy(scorer, problem, final.full)
