@@ -743,20 +743,23 @@ def test_a_level_beyond_the_scatter_is_a_finding_unless_a_found_gain_reads_it_ba
     from types import SimpleNamespace
     from railedu.diagnose.levels import level_finding
     problem = SimpleNamespace(x_m=np.array([17.4, 18.6]), t_s=np.linspace(0.0, 1.0, 11))
-    f = level_finding(problem, (0.73, 0.9))
+    f = level_finding(problem, (0.73, 0.9, 0.11))
     assert f.effect == "vehicle_mismatch" and f.delta_bic is None
     assert f.parameters["load_factor"] == pytest.approx(0.73)
     assert f.parameters["track_stiffness_factor"] == pytest.approx(0.73 ** (-4 / 3), rel=1e-3)
     assert f.intervals["load_factor"] == pytest.approx([0.73 / 1.26, 0.73], abs=1e-3)
     assert f.rms_reduction == 0.9
-    assert level_finding(problem, (0.73, 0.9), [1.37]) is None
-    assert level_finding(problem, (0.73, 0.9), [1.1]) is not None     # 0.80: still out of range
-    assert level_finding(problem, (1.1, 0.2)) is None
+    assert level_finding(problem, (0.73, 0.9, 0.11), [1.37]) is None
+    assert level_finding(problem, (0.73, 0.9, 0.11), [1.1]) is not None     # 0.80: still out of range
+    assert level_finding(problem, (1.1, 0.2, 0.1)) is None
     assert level_finding(problem, None) is None
     # a load scales every deflection channel alike: one channel in range says something local
-    assert level_finding(problem, (0.73, 0.9), channel_levels={"a": 0.70, "b": 0.76}) is not None
-    assert level_finding(problem, (0.73, 0.9), channel_levels={"a": 0.55, "b": 1.10}) is None
-    assert level_finding(problem, (1.74, 0.2), channel_levels={"a": 2.18, "b": 1.10}) is None
+    assert level_finding(problem, (0.73, 0.9, 0.11), channel_levels={"a": 0.70, "b": 0.76}) is not None
+    assert level_finding(problem, (0.73, 0.9, 0.11), channel_levels={"a": 0.55, "b": 1.10}) is None
+    assert level_finding(problem, (1.74, 0.2, 0.1), channel_levels={"a": 2.18, "b": 1.10}) is None
+    # scaled, the model must fit as a healthy track's does (0.06-0.15 of the deflections left)
+    assert level_finding(problem, (1.99, 0.38, 0.36), channel_levels={"a": 1.85, "b": 2.19}) is None
+    assert level_finding(problem, (1.99, 0.9, 0.11), channel_levels={"a": 1.85, "b": 2.19}) is not None
 
 
 def test_the_deflection_level_fit_recovers_a_common_gain_with_offsets_free():
@@ -769,12 +772,14 @@ def test_the_deflection_level_fit_recovers_a_common_gain_with_offsets_free():
     m = np.concatenate([np.sin(np.linspace(0, 3, 200)), np.cos(np.linspace(0, 2, 150))])
     g = np.concatenate([np.zeros(200, int), np.ones(150, int)])
     y = 0.7 * m + np.where(g == 0, 0.1, -0.2)
-    s, red = scale_fit(m, y, g)
-    assert s == pytest.approx(0.7, abs=1e-12) and red == pytest.approx(1.0, abs=1e-9)
-    s, red = scale_fit(m, y + 0.01 * rng.standard_normal(len(y)), g)
+    s, red, left = scale_fit(m, y, g)
+    assert s == pytest.approx(0.7, abs=1e-12) and red == pytest.approx(1.0, abs=1e-9) and left < 1e-9
+    s, red, left = scale_fit(m, y + 0.01 * rng.standard_normal(len(y)), g)
     centred = np.concatenate([m[g == k] - m[g == k].mean() for k in (0, 1)])
     expected = 1 - 0.01 / np.sqrt(np.mean((0.3 * centred) ** 2) + 0.01 ** 2)
     assert s == pytest.approx(0.7, abs=0.01) and red == pytest.approx(expected, abs=0.01)
+    # what is left is the noise over the centred signal 0.7 (m_c - mean m_c) plus noise
+    assert left == pytest.approx(0.01 / np.sqrt(np.mean((0.7 * centred) ** 2) + 0.01 ** 2), rel=0.1)
 
 
 def test_a_gain_is_read_on_the_sensor_that_leaves_the_deflection_level_in_range():
@@ -795,7 +800,7 @@ def test_a_gain_is_read_on_the_sensor_that_leaves_the_deflection_level_in_range(
              "alternative": f"sensor_gain ({b} reads 0.73 times the deflection)",
              "alternative_parameters": {"channel": b, "gain": 0.73, "delta_bic": 96.0}, "delta_bic_gap": 24.0,
              "sensor_that_would_settle_it": "a calibration"}
-    findings, ambiguities = gain_reading(problem, [found], [named], (0.78, 0.9))
+    findings, ambiguities = gain_reading(problem, [found], [named], (0.78, 0.9, 0.1))
     f = findings[0]
     assert f.parameters == {"channel": b, "gain": 0.73} and f.delta_bic == 96.0 and f.where["x_m"] == 17.4
     assert f.intervals["gain"] == pytest.approx([0.73 * 1.37 / 1.44, 0.73 * 1.37 / 1.3], abs=1e-4)
@@ -803,4 +808,4 @@ def test_a_gain_is_read_on_the_sensor_that_leaves_the_deflection_level_in_range(
     assert ambiguities[0]["alternative_parameters"] == {"channel": a, "gain": 1.37, "delta_bic": 120.0}
     assert ambiguities[0]["finding"].startswith(f"sensor_gain ({b}") and ambiguities[0]["delta_bic_gap"] == -24.0
     for level in (1.0, 0.5):
-        assert gain_reading(problem, [found], [named], (level, 0.9)) == ([found], [named])
+        assert gain_reading(problem, [found], [named], (level, 0.9, 0.1)) == ([found], [named])

@@ -31,6 +31,11 @@ from railedu.diagnose.localise import DEFLECTION_LEVEL_RANGE, PAD_COMPRESSION_RA
 #: rail's shear deflection and the support scatter moves the rest.  A load factor read off a level
 #: s is therefore given the interval s / 1.26 .. s / 1.00.
 HEALTHY_LEVEL = (1.00, 1.26)
+#: A load scales every deflection alike, so the model scaled by the level must fit the deflections as
+#: well as the believed model fits a healthy track: on the 40 healthy tracks above the RMS residual
+#: left after the level fit was 0.059-0.153 of the deflections' RMS (the empty wagons: 0.11).  Above
+#: this the level is a symptom of something that does not scale every deflection alike.
+MAX_SCALED_RESIDUAL = 0.25
 #: A real track's pads scatter by +-25 % (the issue's figure, the generator's range): one pad's
 #: compression c gives every pad's factor within 1 / (1.25 c) .. 1 / (0.75 c).
 PAD_SCATTER = 0.25
@@ -82,7 +87,8 @@ def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) 
     """A ``vehicle_mismatch`` finding when the final model's deflection level (s, reduction) lies
     outside DEFLECTION_LEVEL_RANGE, else None.
 
-    ``deflection_gains``: the gains g of the deflection sensors found off (sensor_gain).  "Sensor A
+    ``level_fit``: (s, reduction, relative residual) of ``localise.deflection_level_fit``; the
+    relative residual must not exceed MAX_SCALED_RESIDUAL.  ``deflection_gains``: the gains g of the deflection sensors found off (sensor_gain).  "Sensor A
     reads g times too much" at level s and "the other sensors read 1 / g times too little" at level
     s g fit alike (railedu.diagnose.gain), so the level counts as beyond the scatter only when every
     such reading puts it outside the range.  ``channel_levels`` {channel: s_c}
@@ -91,9 +97,9 @@ def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) 
     channel far off and another in range is something local or a sensor, not a load)."""
     if level_fit is None:
         return None
-    s, reduction = level_fit
+    s, reduction, left = level_fit
     lo, hi = DEFLECTION_LEVEL_RANGE
-    if any(lo <= level <= hi for level in (s, *(s * g for g in deflection_gains))):
+    if any(lo <= level <= hi for level in (s, *(s * g for g in deflection_gains))) or left > MAX_SCALED_RESIDUAL:
         return None
     if any((sc >= lo) if s < lo else (sc <= hi) for sc in (channel_levels or {}).values()):
         return None
@@ -102,7 +108,7 @@ def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) 
                         "(deflection alone cannot tell them apart)",
               "load_factor": round(s, 4), "track_stiffness_factor": round(k, 3)}
     evidence = (f"every deflection channel reads {s:.3f} times the final model (one gain for all, offsets free, "
-                f"over the loaded samples); healthy tracks with scatter give {HEALTHY_LEVEL[0]:.2f}-"
+                f"over the loaded samples, leaving {100 * left:.0f} % of them unexplained); healthy tracks with scatter give {HEALTHY_LEVEL[0]:.2f}-"
                 f"{HEALTHY_LEVEL[1]:.2f}, and outside {lo}-{hi} it is reported; no load candidate pays for itself "
                 "because the model's overall level is a discrepancy term that takes up any common scale")
     text = (f"the deflections as a whole are {s:.2f} times the model's: the axle load is about {s:.2f} times the "
@@ -162,7 +168,7 @@ def gain_reading(problem, findings, ambiguities, level_fit) -> tuple:
     gain and Delta BIC), and A becomes the alternative in ``cannot_tell_apart``."""
     if level_fit is None:
         return findings, ambiguities
-    s, _ = level_fit
+    s = level_fit[0]
     lo, hi = DEFLECTION_LEVEL_RANGE
     if lo <= s <= hi:
         return findings, ambiguities

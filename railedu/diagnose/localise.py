@@ -89,23 +89,27 @@ def load_scaling(problem, prediction) -> dict:
 
 
 def scale_fit(m, y, groups):
-    """(s, reduction): least squares y = s m + o_g with an offset o_g per group, and the share of
-    the RMS residual that the free s removes against s = 1 (the offsets refitted)."""
+    """(s, reduction, relative_residual): least squares y = s m + o_g with an offset o_g per group;
+    the share of the RMS residual that the free s removes against s = 1 (the offsets refitted);
+    the RMS residual left with s free over the RMS of y about its group means."""
     n_g = int(groups.max()) + 1
     dummies = (groups[:, None] == np.arange(n_g)[None, :]).astype(float)
     sol, *_ = np.linalg.lstsq(np.column_stack([m, dummies]), y, rcond=None)
     free = y - np.column_stack([m, dummies]) @ sol
     o1, *_ = np.linalg.lstsq(dummies, y - m, rcond=None)
     unit = y - m - dummies @ o1
-    rms_unit = float(np.sqrt(np.mean(unit ** 2)))
-    return float(sol[0]), (1.0 - float(np.sqrt(np.mean(free ** 2))) / rms_unit if rms_unit > 0 else 0.0)
+    rms_unit, rms_free = float(np.sqrt(np.mean(unit ** 2))), float(np.sqrt(np.mean(free ** 2)))
+    o0, *_ = np.linalg.lstsq(dummies, y, rcond=None)
+    rms_y = float(np.sqrt(np.mean((y - dummies @ o0) ** 2)))
+    return (float(sol[0]), 1.0 - rms_free / rms_unit if rms_unit > 0 else 0.0,
+            rms_free / rms_y if rms_y > 0 else 0.0)
 
 
 def deflection_level_fit(problem, prediction):
-    """(s, reduction): the measured deflections over the model's, one gain s for all deflection
-    channels, y_c = s m_c + o_c (an offset o_c per channel) over the samples where |m_c| exceeds
-    20 % of its peak, and the share of that RMS residual s removes (``scale_fit``); None without a
-    deflection channel.  A load change and a change of the whole track's stiffness both scale it,
+    """(s, reduction, relative_residual): the measured deflections over the model's, one gain s for
+    all deflection channels, y_c = s m_c + o_c (an offset o_c per channel) over the samples where
+    |m_c| exceeds 20 % of its peak, the share of that RMS residual s removes and what it leaves
+    (``scale_fit``); None without a deflection channel.  A load change and a change of the whole track's stiffness both scale it,
     and nothing else in a deflection recording tells them apart."""
     parts = list(_loaded_samples(problem, prediction))
     if not parts:
@@ -153,7 +157,7 @@ def pad_compression_fits(problem, prediction) -> dict:
                 sel = problem.usable[r] & problem.usable[s] & (np.abs(m) > 0.2 * (float(np.max(np.abs(m))) or 1.0))
                 if sel.sum() < 8:
                     continue
-                c, red = scale_fit(m[sel], (problem.y[r] - problem.y[s])[sel], np.zeros(sel.sum(), int))
+                c, red, _ = scale_fit(m[sel], (problem.y[r] - problem.y[s])[sel], np.zeros(sel.sum(), int))
                 out[problem.scenario.track.sleeper_at(problem.x_m[s])] = (round(c, 3), red, float(problem.x_m[s]))
                 break
     return out
