@@ -36,7 +36,7 @@ HEALTHY_LEVEL = (1.00, 1.26)
 #: left after the level fit was 0.059-0.153 of the deflections' RMS (the empty wagons: 0.11).  Above
 #: this the level is a symptom of something that does not scale every deflection alike.
 MAX_SCALED_RESIDUAL = 0.25
-#: A real track's pads scatter by +-25 % (the issue's figure, the generator's range): one pad's
+#: A real track's pads scatter by about +-25 % (the generator's range): one pad's
 #: compression c gives every pad's factor within 1 / (1.25 c) .. 1 / (0.75 c).
 PAD_SCATTER = 0.25
 
@@ -84,14 +84,15 @@ def pad_ambiguities(pads: dict) -> list:
 
 
 def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) -> Finding | None:
-    """A ``vehicle_mismatch`` finding when the final model's deflection level (s, reduction) lies
-    outside DEFLECTION_LEVEL_RANGE, else None.
+    """A ``vehicle_mismatch`` finding when the final model's deflection level s lies outside
+    DEFLECTION_LEVEL_RANGE, else None.
 
     ``level_fit``: (s, reduction, relative residual) of ``localise.deflection_level_fit``; the
-    relative residual must not exceed MAX_SCALED_RESIDUAL.  ``deflection_gains``: the gains g of the deflection sensors found off (sensor_gain).  "Sensor A
-    reads g times too much" at level s and "the other sensors read 1 / g times too little" at level
-    s g fit alike (railedu.diagnose.gain), so the level counts as beyond the scatter only when every
-    such reading puts it outside the range.  ``channel_levels`` {channel: s_c}
+    relative residual must not exceed MAX_SCALED_RESIDUAL.  ``deflection_gains``: the gains g of
+    the deflection sensors found off (sensor_gain).  "Sensor A reads g times too much" at level s
+    and "the other sensors read 1 / g times too little" at level s g fit alike
+    (railedu.diagnose.gain), so the level counts as beyond the scatter only when every such reading
+    puts it outside the range.  ``channel_levels`` {channel: s_c}
     (``localise.channel_levels``): a load or the whole track's stiffness scales every deflection
     channel alike, so each one's own level must lie beyond the range on the side of s as well (one
     channel far off and another in range is something local or a sensor, not a load)."""
@@ -99,18 +100,21 @@ def level_finding(problem, level_fit, deflection_gains=(), channel_levels=None) 
         return None
     s, reduction, left = level_fit
     lo, hi = DEFLECTION_LEVEL_RANGE
-    if any(lo <= level <= hi for level in (s, *(s * g for g in deflection_gains))) or left > MAX_SCALED_RESIDUAL:
-        return None
+    if any(lo <= level <= hi for level in (s, *(s * g for g in deflection_gains))):
+        return None                 # some reading of the level is in range
     if any((sc >= lo) if s < lo else (sc <= hi) for sc in (channel_levels or {}).values()):
-        return None
+        return None                 # not every channel scales alike
+    if left > MAX_SCALED_RESIDUAL:
+        return None                 # scaled, the model still does not fit: not a pure scale
     k = s ** (-4 / 3)
     params = {"detail": f"axle load about {s:.2f} times the believed one, or a track about {k:.2f} times as stiff "
                         "(deflection alone cannot tell them apart)",
               "load_factor": round(s, 4), "track_stiffness_factor": round(k, 3)}
     evidence = (f"every deflection channel reads {s:.3f} times the final model (one gain for all, offsets free, "
-                f"over the loaded samples, leaving {100 * left:.0f} % of them unexplained); healthy tracks with scatter give {HEALTHY_LEVEL[0]:.2f}-"
-                f"{HEALTHY_LEVEL[1]:.2f}, and outside {lo}-{hi} it is reported; no load candidate pays for itself "
-                "because the model's overall level is a discrepancy term that takes up any common scale")
+                f"over the loaded samples, leaving {100 * left:.0f} % of them unexplained); healthy tracks with "
+                f"scatter give {HEALTHY_LEVEL[0]:.2f}-{HEALTHY_LEVEL[1]:.2f}, and outside {lo}-{hi} it is reported; "
+                "no load candidate pays for itself because the model's overall level is a discrepancy term that "
+                "takes up any common scale")
     text = (f"the deflections as a whole are {s:.2f} times the model's: the axle load is about {s:.2f} times the "
             f"believed one, or the track about {k:.2f} times as stiff; deflection alone cannot tell which")
     return Finding("vehicle_mismatch", params, _span(problem), reduction, evidence, text,

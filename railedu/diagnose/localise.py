@@ -109,8 +109,8 @@ def deflection_level_fit(problem, prediction):
     """(s, reduction, relative_residual): the measured deflections over the model's, one gain s for
     all deflection channels, y_c = s m_c + o_c (an offset o_c per channel) over the samples where
     |m_c| exceeds 20 % of its peak, the share of that RMS residual s removes and what it leaves
-    (``scale_fit``); None without a deflection channel.  A load change and a change of the whole track's stiffness both scale it,
-    and nothing else in a deflection recording tells them apart."""
+    (``scale_fit``); None without a deflection channel.  A load change and a change of the whole
+    track's stiffness both scale it, and nothing else in a deflection recording tells them apart."""
     parts = list(_loaded_samples(problem, prediction))
     if not parts:
         return None

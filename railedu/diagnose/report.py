@@ -11,9 +11,9 @@ track's sleeper-to-sleeper scatter, load and level, timing, offsets) fitted;
 scatter of a real track explains without any finding.  A finding's own ``rms_reduction``
 compares the fitted models just before and after it was added.  Besides the catalogue's accepted
 effects and the sensor faults, ``findings`` holds the levels far beyond a healthy track's scatter
-that no hypothesis claimed (railedu.diagnose.levels: the deflection level, a pad's compression).  ``Report.summary()`` is the
-plain-word text; ``Report.plot(path)`` draws every channel before and after, and the residual by
-axle and sensor.
+that no hypothesis claimed (railedu.diagnose.levels: the deflection level, a pad's compression).
+``Report.summary()`` is the plain-word text; ``Report.plot(path)`` draws every channel before and
+after, and the residual by axle and sensor.
 """
 from __future__ import annotations
 
