@@ -10,7 +10,7 @@ sleeper), in frequency (which band) and against load (linear or not).
 * bands: share of the residual energy in each band of ``BANDS_HZ``.
 * load: the recorded signal regressed on the model's, y = a m + b m^2 / max|m| over the
   samples where m exceeds 20 % of its peak; nonlinearity = b / (a + b) (a gap that closes
-  under load, or lost contact, makes it large).  ``deflection_level``: one gain for all
+  under load, or lost contact, makes it large).  ``deflection_level_fit``: one gain for all
   deflection channels together (load or whole-track stiffness, which deflections cannot separate).
 * pads: where a rail and a sleeper deflection sensor stand at one place, the measured pad
   compression (rail minus sleeper deflection) over the model's, ``pad_compression``.
@@ -125,12 +125,6 @@ def channel_levels(problem, prediction) -> dict:
     its loaded samples.  A load change scales every one alike; something local does not."""
     return {problem.channels[c]: scale_fit(m[sel], problem.y[c][sel], np.zeros(sel.sum(), int))[0]
             for c, m, sel in _loaded_samples(problem, prediction)}
-
-
-def deflection_level(problem, prediction):
-    """The deflection level s of ``deflection_level_fit`` (None without a deflection channel)."""
-    fit = deflection_level_fit(problem, prediction)
-    return None if fit is None else fit[0]
 
 
 #: Rail and sleeper deflection sensors this close [m] measure the same sleeper's pad compression.
