@@ -809,3 +809,24 @@ def test_a_gain_is_read_on_the_sensor_that_leaves_the_deflection_level_in_range(
     assert ambiguities[0]["finding"].startswith(f"sensor_gain ({b}") and ambiguities[0]["delta_bic_gap"] == -24.0
     for level in (1.0, 0.5):
         assert gain_reading(problem, [found], [named], (level, 0.9, 0.1)) == ([found], [named])
+
+
+@pytest.mark.parametrize("K", [0.6, 1.5, 2.0])
+def test_a_whole_track_k_times_as_stiff_deflects_as_k_to_the_minus_three_quarters(K):
+    """The alternative reading of a deflection level s, a track s^(-4/3) times as stiff, rests on
+    the beam on elastic foundation, w0 = P beta / (2 k) ~ k^(-3/4).  On the discrete track (pads,
+    ballast and subgrade all times K) the rail's deflection under a wheel over the sensor's sleeper
+    follows it to 1 %: the rail's characteristic length (about 1 m) spans only a few sleepers 0.6 m
+    apart, so the smeared-foundation law is not exact (measured 0.1-0.4 %)."""
+    from dataclasses import replace
+    from railedu.diagnose import quasistatic
+    track = presets.zakeri2020_track()
+    stiff = replace(track, **{name: replace(getattr(track, name), k_N_per_m=K * getattr(track, name).k_N_per_m)
+                              for name in ("pad", "ballast", "subgrade")})
+
+    def deflection(tr):
+        il = quasistatic.influence_lines(tr, ("rail_deflection_mm",), np.array([17.4]))
+        return float(quasistatic.channel_values(il, np.array([[17.4]]), np.array([1e5]), 1e-3)[0, 0])
+    level = deflection(stiff) / deflection(track)
+    assert level == pytest.approx(K ** (-3 / 4), rel=0.01)
+    assert level ** (-4 / 3) == pytest.approx(K, rel=0.015)    # the factor the report names

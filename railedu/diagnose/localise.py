@@ -88,20 +88,24 @@ def load_scaling(problem, prediction) -> dict:
     return out
 
 
+def _centred(v, groups):
+    """v less its mean within each group (a free offset per group, fitted)."""
+    return v - (np.bincount(groups, v) / np.bincount(groups))[groups]
+
+
+def _rms(r) -> float:
+    return float(np.sqrt(np.mean(r ** 2)))
+
+
 def scale_fit(m, y, groups):
     """(s, reduction, relative_residual): least squares y = s m + o_g with an offset o_g per group;
     the share of the RMS residual that the free s removes against s = 1 (the offsets refitted);
-    the RMS residual left with s free over the RMS of y about its group means."""
-    n_g = int(groups.max()) + 1
-    dummies = (groups[:, None] == np.arange(n_g)[None, :]).astype(float)
-    sol, *_ = np.linalg.lstsq(np.column_stack([m, dummies]), y, rcond=None)
-    free = y - np.column_stack([m, dummies]) @ sol
-    o1, *_ = np.linalg.lstsq(dummies, y - m, rcond=None)
-    unit = y - m - dummies @ o1
-    rms_unit, rms_free = float(np.sqrt(np.mean(unit ** 2))), float(np.sqrt(np.mean(free ** 2)))
-    o0, *_ = np.linalg.lstsq(dummies, y, rcond=None)
-    rms_y = float(np.sqrt(np.mean((y - dummies @ o0) ** 2)))
-    return (float(sol[0]), 1.0 - rms_free / rms_unit if rms_unit > 0 else 0.0,
+    the RMS residual left with s free over the RMS of y about its group means.  With the offsets
+    free, s = <m', y'> / <m', m'> on the group-centred m' and y'."""
+    mc, yc = _centred(m, groups), _centred(y, groups)
+    s = float(mc @ yc / (mc @ mc)) if mc @ mc > 0 else 1.0
+    rms_unit, rms_free, rms_y = _rms(yc - mc), _rms(yc - s * mc), _rms(yc)
+    return (s, 1.0 - rms_free / rms_unit if rms_unit > 0 else 0.0,
             rms_free / rms_y if rms_y > 0 else 0.0)
 
 
